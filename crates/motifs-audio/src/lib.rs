@@ -1,0 +1,2 @@
+//! Audio motif backend.
+#![warn(missing_docs)]

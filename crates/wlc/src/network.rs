@@ -1,0 +1,456 @@
+//! The generalised Lotka–Volterra network of paper eq. 3–4, structured (O(n)) and dense.
+
+use crate::error::{Result, WlcError};
+use crate::pathway::Pathway;
+use faer::Mat;
+
+/// The coupling strengths along the pathway, one per neuron: `value(j)` sets how long neuron `j`
+/// stays on (paper eq. 4: ρ_{σ(j) j} = α_j).
+///
+/// ```
+/// use wlc::Couplings;
+/// assert!(Couplings::teacher(vec![0.2, 0.6, 0.8]).is_ok());
+/// assert!(Couplings::teacher(vec![0.2, 1.0, 0.8]).is_err()); // α must lie in (0, 1)
+/// assert!(Couplings::learner(vec![1.6, 0.1, 2.3]).is_ok()); // γ0 may be ≥ 1 (paper sec. IV.A)
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Couplings(Vec<f64>);
+
+impl Couplings {
+    /// A teacher's α: every entry in the open interval (0, 1), the WLC condition of paper eq. 4.
+    ///
+    /// # Errors
+    /// [`WlcError::CouplingOutOfRange`] naming the first bad entry.
+    pub fn teacher(alpha: Vec<f64>) -> Result<Self> {
+        for (index, &value) in alpha.iter().enumerate() {
+            if !(value > 0.0 && value < 1.0) {
+                return Err(WlcError::CouplingOutOfRange {
+                    what: "alpha",
+                    index,
+                    value,
+                    allowed: "the open interval (0, 1)",
+                });
+            }
+        }
+        Ok(Self(alpha))
+    }
+
+    /// A learner's initial γ0: any finite positive value (≥ 1 allowed, the network then settles
+    /// until learning brings γ_j below 1).
+    ///
+    /// # Errors
+    /// [`WlcError::CouplingOutOfRange`] naming the first bad entry.
+    pub fn learner(gamma: Vec<f64>) -> Result<Self> {
+        for (index, &value) in gamma.iter().enumerate() {
+            if !(value > 0.0 && value.is_finite()) {
+                return Err(WlcError::CouplingOutOfRange {
+                    what: "gamma",
+                    index,
+                    value,
+                    allowed: "a finite value > 0",
+                });
+            }
+        }
+        Ok(Self(gamma))
+    }
+
+    /// Couplings as the learning rule leaves them mid-learning: any finite value, even ≤ 0 or ≥ 1
+    /// (clamping would change the dynamics the edge criterion relies on).
+    ///
+    /// # Errors
+    /// [`WlcError::CouplingOutOfRange`] on NaN or infinity.
+    pub fn any_finite(gamma: Vec<f64>) -> Result<Self> {
+        for (index, &value) in gamma.iter().enumerate() {
+            if !value.is_finite() {
+                return Err(WlcError::CouplingOutOfRange {
+                    what: "gamma",
+                    index,
+                    value,
+                    allowed: "a finite value",
+                });
+            }
+        }
+        Ok(Self(gamma))
+    }
+
+    /// The values, neuron by neuron (0-based index).
+    pub fn values(&self) -> &[f64] {
+        &self.0
+    }
+
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    /// True for no entries.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+/// A right-hand side integrated in log-coordinates `u = ln x`: `u' = x'/x`.
+///
+/// Implemented by [`Network`] (the structured WLC network) and [`DenseNetwork`] (any positive
+/// coupling matrix), so the integrator serves both.
+pub trait LogSystem {
+    /// State dimension n.
+    fn dim(&self) -> usize;
+    /// `du = d(ln x)/dt` at `u`; `x` is scratch space of length n that receives `exp(u)`.
+    fn rhs_log(&self, u: &[f64], x: &mut [f64], du: &mut [f64]);
+}
+
+/// A WLC decision network: `x' = x ⊙ (1 − ρ x) + ε 1` (paper eq. 3) with ρ from paper eq. 4
+/// (1 on the diagonal, `α_j` at `(successor(j), j)`, 2 elsewhere).
+///
+/// The right-hand side costs O(n): `(ρx)_i = 2Σx − x_i − (2 − α_p) x_p` with `p` the predecessor
+/// of `i`.
+///
+/// ```
+/// use wlc::{Couplings, Network, Pathway};
+/// let net = Network::new(
+///     Pathway::from_order(&[1, 3, 2]).unwrap(),
+///     Couplings::teacher(vec![0.2, 0.6, 0.8]).unwrap(),
+///     1e-4,
+/// ).unwrap();
+/// let mut dx = [0.0; 3];
+/// net.rhs(&[1.0, 0.0, 0.0], &mut dx);
+/// assert!((dx[0] - 1e-4).abs() < 1e-15); // e_1 is an equilibrium up to ε
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Network {
+    pathway: Pathway,
+    couplings: Vec<f64>,
+    epsilon: f64,
+}
+
+impl Network {
+    /// Check sizes and ε and build the network.
+    ///
+    /// # Errors
+    /// Length mismatch between pathway and couplings; ε not in (0, 0.5).
+    pub fn new(pathway: Pathway, couplings: Couplings, epsilon: f64) -> Result<Self> {
+        if couplings.len() != pathway.len() {
+            return Err(WlcError::LengthMismatch {
+                what: "the coupling vector",
+                got: couplings.len(),
+                n: pathway.len(),
+            });
+        }
+        check_epsilon(epsilon)?;
+        Ok(Self {
+            pathway,
+            couplings: couplings.0,
+            epsilon,
+        })
+    }
+
+    /// Number of neurons.
+    pub fn len(&self) -> usize {
+        self.pathway.len()
+    }
+
+    /// Always false (n ≥ 3).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The pathway.
+    pub fn pathway(&self) -> &Pathway {
+        &self.pathway
+    }
+
+    /// The couplings α (or γ), per neuron.
+    pub fn couplings(&self) -> &[f64] {
+        &self.couplings
+    }
+
+    /// ε.
+    pub fn epsilon(&self) -> f64 {
+        self.epsilon
+    }
+
+    /// Replace the couplings in place (the learner's γ moves every sample); only finiteness is
+    /// the caller's duty, checked in debug builds.
+    pub fn set_couplings(&mut self, gamma: &[f64]) {
+        debug_assert!(gamma.iter().all(|g| g.is_finite()));
+        self.couplings.copy_from_slice(gamma);
+    }
+
+    /// Replace the pathway (rewiring), keeping the couplings.
+    ///
+    /// # Errors
+    /// A pathway of another size.
+    pub fn set_pathway(&mut self, pathway: Pathway) -> Result<()> {
+        if pathway.len() != self.len() {
+            return Err(WlcError::LengthMismatch {
+                what: "the new pathway",
+                got: pathway.len(),
+                n: self.len(),
+            });
+        }
+        self.pathway = pathway;
+        Ok(())
+    }
+
+    /// `(ρ x)_i` for all i, O(n).
+    pub fn coupled_input(&self, x: &[f64], out: &mut [f64]) {
+        let sum: f64 = x.iter().sum();
+        for (i, o) in out.iter_mut().enumerate() {
+            let p = self.pathway.predecessor(i);
+            *o = 2.0 * sum - x[i] - (2.0 - self.couplings[p]) * x[p];
+        }
+    }
+
+    /// `dx = x ⊙ (1 − ρ x) + ε` (paper eq. 3).
+    pub fn rhs(&self, x: &[f64], dx: &mut [f64]) {
+        self.coupled_input(x, dx);
+        for (d, &xi) in dx.iter_mut().zip(x) {
+            *d = xi * (1.0 - *d) + self.epsilon;
+        }
+    }
+
+    /// The coupling matrix ρ of paper eq. 4, dense.
+    pub fn coupling_matrix(&self) -> Mat<f64> {
+        let n = self.len();
+        Mat::from_fn(n, n, |i, j| {
+            if i == j {
+                1.0
+            } else if self.pathway.successor(j) == i {
+                self.couplings[j]
+            } else {
+                2.0
+            }
+        })
+    }
+
+    /// The Jacobian of paper eq. 3 in x-coordinates: `J = diag(1 − ρx) − diag(x) ρ`.
+    pub fn jacobian(&self, x: &[f64]) -> Mat<f64> {
+        jacobian_of(&self.coupling_matrix(), x)
+    }
+
+    /// The saddle `e_j`'s linearisation has eigenvalue `1 − α_j` along the successor and −1 in
+    /// every other direction (paper sec. III); returns `1 − α_j`, the escape rate.
+    pub fn escape_rate(&self, j: usize) -> f64 {
+        1.0 - self.couplings[j]
+    }
+}
+
+impl LogSystem for Network {
+    fn dim(&self) -> usize {
+        self.len()
+    }
+
+    fn rhs_log(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
+        for (xi, &ui) in x.iter_mut().zip(u) {
+            *xi = ui.exp();
+        }
+        self.coupled_input(x, du);
+        for (d, &xi) in du.iter_mut().zip(x.iter()) {
+            *d = 1.0 - *d + self.epsilon / xi;
+        }
+    }
+}
+
+/// A Lotka–Volterra network with any positive coupling matrix ρ (paper eq. 3 without the
+/// structure of eq. 4), evaluated with a dense matrix–vector product (faer).
+///
+/// Used to cross-check [`Network`] and for couplings that are not of WLC form.
+///
+/// ```
+/// use wlc::{Couplings, DenseNetwork, Network, Pathway};
+/// let net = Network::new(Pathway::ascending(4).unwrap(),
+///     Couplings::teacher(vec![0.3; 4]).unwrap(), 1e-3).unwrap();
+/// let dense = DenseNetwork::new(net.coupling_matrix(), 1e-3).unwrap();
+/// let x = [0.9, 0.05, 0.02, 0.03];
+/// let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+/// net.rhs(&x, &mut a);
+/// dense.rhs(&x, &mut b);
+/// assert!(a.iter().zip(&b).all(|(p, q)| (p - q).abs() < 1e-12));
+/// ```
+#[derive(Debug, Clone)]
+pub struct DenseNetwork {
+    rho: Mat<f64>,
+    epsilon: f64,
+}
+
+impl DenseNetwork {
+    /// # Errors
+    /// A non-square or empty matrix, a non-positive or non-finite entry, or ε out of range.
+    pub fn new(rho: Mat<f64>, epsilon: f64) -> Result<Self> {
+        if rho.nrows() != rho.ncols() || rho.nrows() < 3 {
+            return Err(WlcError::LengthMismatch {
+                what: "the coupling matrix (rows)",
+                got: rho.nrows(),
+                n: rho.ncols(),
+            });
+        }
+        for j in 0..rho.ncols() {
+            for i in 0..rho.nrows() {
+                let v = rho[(i, j)];
+                if !(v > 0.0 && v.is_finite()) {
+                    return Err(WlcError::CouplingOutOfRange {
+                        what: "rho (column-major index)",
+                        index: j * rho.nrows() + i,
+                        value: v,
+                        allowed: "a finite value > 0 (inhibitory couplings)",
+                    });
+                }
+            }
+        }
+        check_epsilon(epsilon)?;
+        Ok(Self { rho, epsilon })
+    }
+
+    /// The coupling matrix.
+    pub fn rho(&self) -> &Mat<f64> {
+        &self.rho
+    }
+
+    /// `dx = x ⊙ (1 − ρ x) + ε`.
+    pub fn rhs(&self, x: &[f64], dx: &mut [f64]) {
+        let xs = faer::ColRef::from_slice(x);
+        let rx = &self.rho * xs;
+        for (i, d) in dx.iter_mut().enumerate() {
+            *d = x[i] * (1.0 - rx[i]) + self.epsilon;
+        }
+    }
+
+    /// `J = diag(1 − ρx) − diag(x) ρ`.
+    pub fn jacobian(&self, x: &[f64]) -> Mat<f64> {
+        jacobian_of(&self.rho, x)
+    }
+}
+
+impl LogSystem for DenseNetwork {
+    fn dim(&self) -> usize {
+        self.rho.nrows()
+    }
+
+    fn rhs_log(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
+        for (xi, &ui) in x.iter_mut().zip(u) {
+            *xi = ui.exp();
+        }
+        let rx = &self.rho * faer::ColRef::from_slice(x);
+        for (i, d) in du.iter_mut().enumerate() {
+            *d = 1.0 - rx[i] + self.epsilon / x[i];
+        }
+    }
+}
+
+fn jacobian_of(rho: &Mat<f64>, x: &[f64]) -> Mat<f64> {
+    let n = rho.nrows();
+    let rx = rho * faer::ColRef::from_slice(x);
+    Mat::from_fn(n, n, |i, k| {
+        let diag = if i == k { 1.0 - rx[i] } else { 0.0 };
+        diag - x[i] * rho[(i, k)]
+    })
+}
+
+fn check_epsilon(epsilon: f64) -> Result<()> {
+    if epsilon > 0.0 && epsilon < 0.5 {
+        Ok(())
+    } else {
+        Err(WlcError::ParameterOutOfRange {
+            what: "epsilon",
+            value: epsilon,
+            allowed: "0 < epsilon < 0.5 (paper: 0 < ε ≪ 1)",
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fig2_network(epsilon: f64) -> Network {
+        Network::new(
+            Pathway::ascending(6).unwrap(),
+            Couplings::teacher(vec![0.6, 0.5, 0.7, 0.1, 0.8, 0.3]).unwrap(),
+            epsilon,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn structured_and_dense_rhs_agree() {
+        let net = Network::new(
+            Pathway::from_order(&[1, 10, 12, 4, 9, 13, 7, 8, 2, 6, 11, 3, 5]).unwrap(),
+            Couplings::teacher((0..13).map(|j| 0.05 + 0.07 * j as f64).collect()).unwrap(),
+            1e-4,
+        )
+        .unwrap();
+        let dense = DenseNetwork::new(net.coupling_matrix(), 1e-4).unwrap();
+        let x: Vec<f64> = (0..13).map(|j| ((j * 7919) % 13) as f64 / 13.0 + 1e-3).collect();
+        let (mut a, mut b) = (vec![0.0; 13], vec![0.0; 13]);
+        net.rhs(&x, &mut a);
+        dense.rhs(&x, &mut b);
+        for (p, q) in a.iter().zip(&b) {
+            assert!((p - q).abs() < 1e-12, "{p} vs {q}");
+        }
+        let u: Vec<f64> = x.iter().map(|v| v.ln()).collect();
+        let mut scratch = vec![0.0; 13];
+        net.rhs_log(&u, &mut scratch, &mut a);
+        dense.rhs_log(&u, &mut scratch, &mut b);
+        for (p, q) in a.iter().zip(&b) {
+            assert!((p - q).abs() < 1e-12, "{p} vs {q}");
+        }
+    }
+
+    #[test]
+    fn saddle_eigenvalues_are_one_minus_alpha_and_minus_one() {
+        // Paper sec. III: at x = e_j the unstable direction is the successor with rate 1 − α_j.
+        let net = fig2_network(1e-4);
+        for j in 0..6 {
+            let mut x = vec![0.0; 6];
+            x[j] = 1.0;
+            let eig = net.jacobian(&x).eigenvalues().unwrap();
+            let mut re: Vec<f64> = eig.iter().map(|z| z.re).collect();
+            assert!(eig.iter().all(|z| z.im.abs() < 1e-12));
+            re.sort_by(|a, b| b.total_cmp(a));
+            assert!((re[0] - net.escape_rate(j)).abs() < 1e-12, "{re:?}");
+            for r in &re[1..] {
+                assert!((r + 1.0).abs() < 1e-12, "{re:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let net = fig2_network(1e-3);
+        let x = [0.4, 0.3, 0.01, 0.2, 0.05, 0.1];
+        let j = net.jacobian(&x);
+        let h = 1e-7;
+        for k in 0..6 {
+            let (mut xp, mut xm) = (x, x);
+            xp[k] += h;
+            xm[k] -= h;
+            let (mut fp, mut fm) = ([0.0; 6], [0.0; 6]);
+            net.rhs(&xp, &mut fp);
+            net.rhs(&xm, &mut fm);
+            for i in 0..6 {
+                let fd = (fp[i] - fm[i]) / (2.0 * h);
+                assert!((fd - j[(i, k)]).abs() < 1e-7, "J[{i},{k}]");
+            }
+        }
+    }
+
+    #[test]
+    fn rejects_bad_parameters() {
+        let p = Pathway::ascending(3).unwrap();
+        assert!(matches!(
+            Network::new(p.clone(), Couplings::teacher(vec![0.5; 4]).unwrap(), 1e-4),
+            Err(WlcError::LengthMismatch { .. })
+        ));
+        assert!(matches!(
+            Network::new(p, Couplings::teacher(vec![0.5; 3]).unwrap(), 0.0),
+            Err(WlcError::ParameterOutOfRange {
+                what: "epsilon",
+                ..
+            })
+        ));
+        assert!(Couplings::teacher(vec![0.5, f64::NAN, 0.2]).is_err());
+        assert!(Couplings::learner(vec![0.5, -1.0, 0.2]).is_err());
+        assert!(Couplings::any_finite(vec![0.5, -1.0, 2.0]).is_ok());
+    }
+}
