@@ -130,9 +130,19 @@ struct Budget {
 }
 
 impl Budget {
-    fn simulate(&mut self, pathway: &Pathway, alpha: &[f64], epsilon: f64, opts: &CalibrateOptions) -> Result<Vec<f64>> {
+    fn simulate(
+        &mut self,
+        pathway: &Pathway,
+        alpha: &[f64],
+        epsilon: f64,
+        opts: &CalibrateOptions,
+    ) -> Result<Vec<f64>> {
         self.used += 1;
-        let net = Network::new(pathway.clone(), Couplings::teacher(alpha.to_vec())?, epsilon)?;
+        let net = Network::new(
+            pathway.clone(),
+            Couplings::teacher(alpha.to_vec())?,
+            epsilon,
+        )?;
         Ok(measure_durations(&net, &opts.measure)?.on_time)
     }
 }
@@ -244,7 +254,15 @@ fn solve_scale(
     let mut lo: Option<(f64, f64)> = None; // (ln S, imbalance > 0)
     let mut hi: Option<(f64, f64)> = None; // (ln S, imbalance < 0)
     for _ in 0..60 {
-        let c = match solve_alpha(pathway, durations_s, epsilon, scale, alpha.clone(), &coarse, budget) {
+        let c = match solve_alpha(
+            pathway,
+            durations_s,
+            epsilon,
+            scale,
+            alpha.clone(),
+            &coarse,
+            budget,
+        ) {
             Ok(c) => c,
             Err(WlcError::UnreachableDuration { .. }) => {
                 // Too coarse a scale: some target is below the shortest on-time.
@@ -277,7 +295,10 @@ fn next_scale(lo: Option<(f64, f64)>, hi: Option<(f64, f64)>, scale: f64) -> f64
         (Some((a, fa)), Some((b, fb))) => {
             // Regula falsi on ln S, guarded towards the midpoint.
             let mut c = a - fa * (b - a) / (fb - fa);
-            if !(c.is_finite()) || (c - a).abs() < 0.1 * (b - a).abs() || (b - c).abs() < 0.1 * (b - a).abs() {
+            if !(c.is_finite())
+                || (c - a).abs() < 0.1 * (b - a).abs()
+                || (b - c).abs() < 0.1 * (b - a).abs()
+            {
                 c = 0.5 * (a + b);
             }
             c.exp()
@@ -315,10 +336,24 @@ mod tests {
     #[test]
     fn fixed_scale_is_respected_and_unreachable_targets_error() {
         let order = Pathway::from_order(&[1, 3, 6, 4, 2, 5]).unwrap();
-        let c = calibrate(&order, &ROBOT, 1e-4, Some(0.3), &CalibrateOptions::default()).unwrap();
+        let c = calibrate(
+            &order,
+            &ROBOT,
+            1e-4,
+            Some(0.3),
+            &CalibrateOptions::default(),
+        )
+        .unwrap();
         assert_eq!(c.time_scale_s, 0.3);
         assert!(c.residual < 1e-5);
-        let err = calibrate(&order, &ROBOT, 1e-4, Some(5.0), &CalibrateOptions::default()).unwrap_err();
+        let err = calibrate(
+            &order,
+            &ROBOT,
+            1e-4,
+            Some(5.0),
+            &CalibrateOptions::default(),
+        )
+        .unwrap_err();
         assert!(matches!(err, WlcError::UnreachableDuration { .. }), "{err}");
     }
 

@@ -232,10 +232,10 @@ pub fn measure_system<S: LogSystem>(
         let before = switches.len();
         solver.step()?;
         tracker.scan(&solver, &mut switches);
-        for idx in before..switches.len() {
-            last_event = switches[idx].t;
-            let r = *reference.get_or_insert(switches[idx].to);
-            if switches[idx].to == r {
+        for (idx, s) in switches.iter().enumerate().skip(before) {
+            last_event = s.t;
+            let r = *reference.get_or_insert(s.to);
+            if s.to == r {
                 boundaries.push(idx);
             }
         }
@@ -343,13 +343,8 @@ mod tests {
     #[test]
     fn activity_stays_positive_and_bounded() {
         let net = fig2(vec![0.6, 0.5, 0.7, 0.1, 0.8, 0.3], 1e-2);
-        let mut solver = Solver::new(
-            net,
-            0.0,
-            &initial_state(6, 0, 1e-2),
-            Tolerances::default(),
-        )
-        .unwrap();
+        let mut solver =
+            Solver::new(net, 0.0, &initial_state(6, 0, 1e-2), Tolerances::default()).unwrap();
         let mut x = vec![0.0; 6];
         let mut t = 0.0;
         while t < 500.0 {

@@ -29,13 +29,17 @@ pub enum WlcError {
         n: usize,
     },
     /// A neuron that is its own successor: a self-loop, not a switching pathway.
-    #[error("neuron {neuron} is its own successor (a fixed point; every neuron must hand over to another)")]
+    #[error(
+        "neuron {neuron} is its own successor (a fixed point; every neuron must hand over to another)"
+    )]
     FixedPoint {
         /// The neuron (1-based).
         neuron: usize,
     },
     /// A permutation made of several cycles where one Hamiltonian cycle is required.
-    #[error("the pathway splits into {cycles} cycles ({description}); a single cycle through all {n} neurons is required")]
+    #[error(
+        "the pathway splits into {cycles} cycles ({description}); a single cycle through all {n} neurons is required"
+    )]
     NotHamiltonian {
         /// Number of disjoint cycles.
         cycles: usize,
@@ -77,7 +81,9 @@ pub enum WlcError {
         allowed: &'static str,
     },
     /// The network settled instead of switching (ε too large, a coupling ≥ 1, …).
-    #[error("no switching within {time} time units: the network settled to an equilibrium (neuron {winner} stays on); try a smaller epsilon or couplings in (0, 1)")]
+    #[error(
+        "no switching within {time} time units: the network settled to an equilibrium (neuron {winner} stays on); try a smaller epsilon or couplings in (0, 1)"
+    )]
     NoSwitching {
         /// How long the integration ran without a switch.
         time: f64,
@@ -85,7 +91,9 @@ pub enum WlcError {
         winner: usize,
     },
     /// The integrator could not meet its tolerance.
-    #[error("step size underflow at t = {t} (h = {h:e}): the system is too stiff for the tolerances")]
+    #[error(
+        "step size underflow at t = {t} (h = {h:e}): the system is too stiff for the tolerances"
+    )]
     StepSizeUnderflow {
         /// Time of failure.
         t: f64,
@@ -109,7 +117,9 @@ pub enum WlcError {
         why: String,
     },
     /// Calibration ran out of iterations.
-    #[error("calibration did not converge in {simulations} simulations (largest relative error {residual:e})")]
+    #[error(
+        "calibration did not converge in {simulations} simulations (largest relative error {residual:e})"
+    )]
     CalibrationFailed {
         /// Simulations spent.
         simulations: usize,

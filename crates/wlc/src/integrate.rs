@@ -159,7 +159,7 @@ impl<S: LogSystem> Solver<S> {
         let n = system.dim();
         check_state(x0, n)?;
         for (what, value) in [("atol", tol.atol), ("rtol", tol.rtol)] {
-            if !(value >= 0.0 && value < 1.0) {
+            if !(0.0..1.0).contains(&value) {
                 return Err(WlcError::ParameterOutOfRange {
                     what,
                     value,

@@ -26,6 +26,8 @@
 //! durations), [`motifs`] (the backend trait). A new backend in one file:
 //! `examples/custom_backend.rs` in the repository.
 #![warn(missing_docs)]
+// `!(v > 0.0)` is deliberate throughout: unlike `v <= 0.0` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod calibrate;
 pub mod durations;

@@ -381,7 +381,9 @@ mod tests {
         )
         .unwrap();
         let dense = DenseNetwork::new(net.coupling_matrix(), 1e-4).unwrap();
-        let x: Vec<f64> = (0..13).map(|j| ((j * 7919) % 13) as f64 / 13.0 + 1e-3).collect();
+        let x: Vec<f64> = (0..13)
+            .map(|j| ((j * 7919) % 13) as f64 / 13.0 + 1e-3)
+            .collect();
         let (mut a, mut b) = (vec![0.0; 13], vec![0.0; 13]);
         net.rhs(&x, &mut a);
         dense.rhs(&x, &mut b);

@@ -1,0 +1,274 @@
+//! The `mimic` command line: verbs, flags, exit codes (0 success, 2 bad input, 1 failed run).
+
+use crate::error::{MimicError, Result};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use wlc::{
+    CalibrateOptions, Couplings, MeasureOptions, Network, Pathway, calibrate, measure_durations,
+};
+
+/// Learn a sequence of behaviours by watching another machine.
+#[derive(Debug, Parser)]
+#[command(name = "mimic", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The verbs.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a teacher/learner pair from a TOML config and write every output.
+    ///
+    /// Example: mimic run configs/robot-flower.toml --out out/flower
+    Run {
+        /// The config file.
+        config: PathBuf,
+        /// Output folder (default: `run.out` of the config, else out/<config name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Teacher periods to simulate (overrides `run.periods`).
+        #[arg(long)]
+        periods: Option<usize>,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+        /// Print the summary as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Validate a config without running it.
+    ///
+    /// Example: mimic check configs/robot-flower.toml
+    Check {
+        /// The config file.
+        config: PathBuf,
+    },
+    /// Print the on-times and period of a network as JSON.
+    ///
+    /// Example: mimic durations --order 1,3,2 --alpha 0.2,0.6,0.8 --epsilon 1e-4
+    Durations {
+        /// Motif order, 1-based, comma-separated.
+        #[arg(long)]
+        order: String,
+        /// α per motif (motif 1 first), each in (0, 1).
+        #[arg(long, allow_hyphen_values = true)]
+        alpha: String,
+        /// ε.
+        #[arg(long, default_value_t = crate::config::DEFAULT_EPSILON, allow_hyphen_values = true)]
+        epsilon: f64,
+        /// Seconds per model time unit.
+        #[arg(long = "time-scale", default_value_t = crate::config::DEFAULT_TIME_SCALE_S, allow_hyphen_values = true)]
+        time_scale: f64,
+    },
+    /// Find α (and the time scale, if not given) for target durations; prints JSON.
+    ///
+    /// Example: mimic calibrate --order 1,3,6,4,2,5 --durations 7.0,7.1,4.1,4.1,9.4,11.0
+    Calibrate {
+        /// Motif order, 1-based, comma-separated.
+        #[arg(long)]
+        order: String,
+        /// Target on-time per motif in seconds (motif 1 first).
+        #[arg(long, allow_hyphen_values = true)]
+        durations: String,
+        /// ε.
+        #[arg(long, default_value_t = crate::config::DEFAULT_EPSILON, allow_hyphen_values = true)]
+        epsilon: f64,
+        /// Seconds per model time unit; free (chosen so that min α + max α = 1) when absent.
+        #[arg(long = "time-scale", allow_hyphen_values = true)]
+        time_scale: Option<f64>,
+    },
+}
+
+fn parse_list<T: std::str::FromStr>(flag: &'static str, text: &str) -> Result<Vec<T>> {
+    text.split(',')
+        .map(str::trim)
+        .enumerate()
+        .map(|(k, s)| {
+            s.parse::<T>().map_err(|_| MimicError::Flag {
+                flag,
+                message: format!(
+                    "entry {} ({s:?}) is not a number; give a comma-separated list like 1,2,3",
+                    k + 1
+                ),
+            })
+        })
+        .collect()
+}
+
+fn flag_err(flag: &'static str) -> impl Fn(wlc::WlcError) -> MimicError {
+    move |e| MimicError::Flag {
+        flag,
+        message: e.to_string(),
+    }
+}
+
+fn check_epsilon(epsilon: f64) -> Result<()> {
+    if epsilon > 0.0 && epsilon < 0.5 {
+        Ok(())
+    } else {
+        Err(MimicError::Flag {
+            flag: "--epsilon",
+            message: format!("{epsilon} is out of range: allowed 0 < epsilon < 0.5"),
+        })
+    }
+}
+
+fn check_scale(scale: f64) -> Result<()> {
+    if scale > 0.0 && scale.is_finite() {
+        Ok(())
+    } else {
+        Err(MimicError::Flag {
+            flag: "--time-scale",
+            message: format!(
+                "{scale} is out of range: allowed a finite number of seconds per model time unit > 0"
+            ),
+        })
+    }
+}
+
+fn one_based(v: &[usize]) -> Vec<usize> {
+    v.iter().map(|j| j + 1).collect()
+}
+
+/// `mimic durations`.
+///
+/// # Errors
+/// Bad flags, or a network that does not switch.
+pub fn durations_json(
+    order: &str,
+    alpha: &str,
+    epsilon: f64,
+    time_scale: f64,
+) -> Result<serde_json::Value> {
+    let order: Vec<i64> = parse_list("--order", order)?;
+    let alpha: Vec<f64> = parse_list("--alpha", alpha)?;
+    check_epsilon(epsilon)?;
+    check_scale(time_scale)?;
+    let pathway = Pathway::from_order(&order).map_err(flag_err("--order"))?;
+    if alpha.len() != pathway.len() {
+        return Err(MimicError::Flag {
+            flag: "--alpha",
+            message: format!(
+                "has {} entries but --order has {} motifs",
+                alpha.len(),
+                pathway.len()
+            ),
+        });
+    }
+    let couplings = Couplings::teacher(alpha.clone()).map_err(flag_err("--alpha"))?;
+    let net = Network::new(pathway, couplings, epsilon)?;
+    let d = measure_durations(&net, &MeasureOptions::default())?;
+    Ok(serde_json::json!({
+        "order": order,
+        "alpha": alpha,
+        "epsilon": epsilon,
+        "time_scale_s": time_scale,
+        "durations": d.seconds(time_scale),
+        "period": d.period * time_scale,
+        "observed_order": one_based(&d.order),
+        "cycle_change": d.cycle_change,
+    }))
+}
+
+/// `mimic calibrate`.
+///
+/// # Errors
+/// Bad flags, or an unreachable target.
+pub fn calibrate_json(
+    order: &str,
+    durations: &str,
+    epsilon: f64,
+    time_scale: Option<f64>,
+) -> Result<serde_json::Value> {
+    let order: Vec<i64> = parse_list("--order", order)?;
+    let durations: Vec<f64> = parse_list("--durations", durations)?;
+    check_epsilon(epsilon)?;
+    if let Some(s) = time_scale {
+        check_scale(s)?;
+    }
+    let pathway = Pathway::from_order(&order).map_err(flag_err("--order"))?;
+    if durations.len() != pathway.len() {
+        return Err(MimicError::Flag {
+            flag: "--durations",
+            message: format!(
+                "has {} entries but --order has {} motifs",
+                durations.len(),
+                pathway.len()
+            ),
+        });
+    }
+    if let Some((k, d)) = durations
+        .iter()
+        .enumerate()
+        .find(|(_, d)| !(**d > 0.0 && d.is_finite()))
+    {
+        return Err(MimicError::Flag {
+            flag: "--durations",
+            message: format!(
+                "entry {} = {d} is out of range: allowed a finite duration > 0 seconds",
+                k + 1
+            ),
+        });
+    }
+    let c = calibrate(
+        &pathway,
+        &durations,
+        epsilon,
+        time_scale,
+        &CalibrateOptions::default(),
+    )
+    .map_err(|e| match e {
+        wlc::WlcError::UnreachableDuration { .. } => flag_err("--durations")(e),
+        other => other.into(),
+    })?;
+    Ok(serde_json::json!({
+        "order": order,
+        "epsilon": epsilon,
+        "alpha": c.alpha,
+        "time_scale_s": c.time_scale_s,
+        "durations": c.durations_s,
+        "period": c.period_s,
+        "residual": c.residual,
+        "simulations": c.simulations,
+    }))
+}
+
+/// Run the CLI; returns the process exit status.
+pub fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run {
+            config,
+            out,
+            periods,
+            quiet,
+            json,
+        } => crate::session::run_command(&config, out.as_deref(), periods, quiet, json),
+        Command::Check { config } => crate::config::Config::load(&config).map(|cfg| {
+            println!("{}: ok ({} motifs)", cfg.path.display(), cfg.n());
+        }),
+        Command::Durations {
+            order,
+            alpha,
+            epsilon,
+            time_scale,
+        } => durations_json(&order, &alpha, epsilon, time_scale)
+            .map(|v| println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())),
+        Command::Calibrate {
+            order,
+            durations,
+            epsilon,
+            time_scale,
+        } => calibrate_json(&order, &durations, epsilon, time_scale)
+            .map(|v| println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::from(e.exit_code())
+        }
+    }
+}

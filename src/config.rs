@@ -1,0 +1,429 @@
+//! The TOML config of a teacher/learner pair: parsed with serde, then validated into domain
+//! types. Every error names the file, line, column and key (see `configs/README.md`).
+
+use crate::error::{Location, MimicError, Result};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+use wlc::{Couplings, Pathway};
+
+/// ε when a config does not set `network.epsilon` (see the README, "Choosing ε").
+pub const DEFAULT_EPSILON: f64 = 1e-4;
+/// Seconds per model time unit when neither `network.time_scale_s` nor durations fix it.
+pub const DEFAULT_TIME_SCALE_S: f64 = 1.0;
+/// Teacher periods simulated when `run.periods` is absent.
+pub const DEFAULT_PERIODS: usize = 5;
+/// Samples per second of `activity.csv` when `run.sample_rate_hz` is absent.
+pub const DEFAULT_SAMPLE_RATE_HZ: f64 = 20.0;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawConfig {
+    network: Option<RawNetwork>,
+    teacher: Spanned<RawTeacher>,
+    run: Option<RawRun>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawNetwork {
+    epsilon: Option<Spanned<f64>>,
+    time_scale_s: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTeacher {
+    order: Spanned<Vec<Spanned<i64>>>,
+    alpha: Option<Spanned<Vec<Spanned<f64>>>>,
+    durations_s: Option<Spanned<Vec<Spanned<f64>>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRun {
+    periods: Option<Spanned<i64>>,
+    out: Option<Spanned<String>>,
+    sample_rate_hz: Option<Spanned<f64>>,
+}
+
+/// How the teacher's rhythm is given.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TeacherRhythm {
+    /// Couplings α per neuron (`teacher.alpha`).
+    Alpha(Couplings),
+    /// Target on-times in seconds per neuron (`teacher.durations_s`), calibrated at run time.
+    Durations(Vec<f64>),
+}
+
+/// The validated teacher section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TeacherConfig {
+    /// The motif order as written (1-based).
+    pub order: Vec<usize>,
+    /// The same as a pathway.
+    pub pathway: Pathway,
+    /// α or durations.
+    pub rhythm: TeacherRhythm,
+}
+
+/// The validated run section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunConfig {
+    /// Teacher periods to simulate.
+    pub periods: usize,
+    /// Output folder, if the config names one (relative to the working directory).
+    pub out: Option<PathBuf>,
+    /// Sample rate of the activity outputs, Hz.
+    pub sample_rate_hz: f64,
+}
+
+/// A whole validated config.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// The file's stem: the default output folder is `out/<name>/`.
+    pub name: String,
+    /// The file's text, echoed into `summary.json`.
+    pub source: String,
+    /// ε of both networks.
+    pub epsilon: f64,
+    /// Seconds per model time unit, when given.
+    pub time_scale_s: Option<f64>,
+    /// The teacher.
+    pub teacher: TeacherConfig,
+    /// The run.
+    pub run: RunConfig,
+}
+
+/// Turns byte offsets into line/column and builds located errors.
+struct Source<'a> {
+    path: &'a Path,
+    text: &'a str,
+}
+
+impl Source<'_> {
+    fn locate(&self, offset: usize) -> Location {
+        let before = &self.text[..offset.min(self.text.len())];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        Location {
+            file: self.path.to_path_buf(),
+            line,
+            column,
+        }
+    }
+
+    fn error<T>(
+        &self,
+        span: std::ops::Range<usize>,
+        key: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Result<T> {
+        Err(MimicError::Config {
+            location: self.locate(span.start),
+            key: key.into(),
+            message: message.into(),
+        })
+    }
+}
+
+impl Config {
+    /// Read and validate a config file.
+    ///
+    /// # Errors
+    /// [`MimicError::Read`] when the file cannot be read, [`MimicError::Syntax`] for TOML or
+    /// schema errors (types, unknown keys), [`MimicError::Config`] for values out of range.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| MimicError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(path, &text)
+    }
+
+    /// Validate config text; `path` is used in messages and for the default output name.
+    ///
+    /// ```
+    /// let cfg = mimic::config::Config::parse(
+    ///     std::path::Path::new("pair.toml"),
+    ///     "[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 0.6, 0.8]\n",
+    /// ).unwrap();
+    /// assert_eq!(cfg.teacher.order, vec![1, 3, 2]);
+    /// let err = mimic::config::Config::parse(
+    ///     std::path::Path::new("pair.toml"),
+    ///     "[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 1.6, 0.8]\n",
+    /// ).unwrap_err();
+    /// assert_eq!(err.to_string(),
+    ///     "pair.toml:3:15: teacher.alpha[1]: 1.6 is out of range: allowed the open interval (0, 1)");
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Config::load`].
+    pub fn parse(path: &Path, text: &str) -> Result<Self> {
+        let src = Source { path, text };
+        let raw: RawConfig = toml::from_str(text).map_err(|e| MimicError::Syntax {
+            location: src.locate(e.span().map_or(0, |s| s.start)),
+            message: e.message().trim().to_string(),
+        })?;
+        let (epsilon, time_scale_s) = match &raw.network {
+            None => (DEFAULT_EPSILON, None),
+            Some(net) => {
+                let epsilon = match &net.epsilon {
+                    None => DEFAULT_EPSILON,
+                    Some(e) => {
+                        let v = *e.get_ref();
+                        if !(v > 0.0 && v < 0.5) {
+                            return src.error(e.span(), "network.epsilon", format!("{v} is out of range: allowed 0 < epsilon < 0.5 (the paper's 0 < ε ≪ 1; 1e-6 to 1e-2 in practice)"));
+                        }
+                        v
+                    }
+                };
+                let scale = match &net.time_scale_s {
+                    None => None,
+                    Some(s) => {
+                        let v = *s.get_ref();
+                        if !(v > 0.0 && v.is_finite()) {
+                            return src.error(s.span(), "network.time_scale_s", format!("{v} is out of range: allowed a finite number of seconds per model time unit > 0"));
+                        }
+                        Some(v)
+                    }
+                };
+                (epsilon, scale)
+            }
+        };
+        let teacher = validate_teacher(&src, &raw.teacher)?;
+        let run = validate_run(&src, raw.run.as_ref())?;
+        let name = path
+            .file_stem()
+            .map_or_else(|| "run".to_string(), |s| s.to_string_lossy().into_owned());
+        Ok(Self {
+            path: path.to_path_buf(),
+            name,
+            source: text.to_string(),
+            epsilon,
+            time_scale_s,
+            teacher,
+            run,
+        })
+    }
+
+    /// Number of neurons (motifs).
+    pub fn n(&self) -> usize {
+        self.teacher.order.len()
+    }
+}
+
+fn validate_order(
+    src: &Source,
+    key: &str,
+    order: &Spanned<Vec<Spanned<i64>>>,
+) -> Result<(Vec<usize>, Pathway)> {
+    let values: Vec<i64> = order.get_ref().iter().map(|v| *v.get_ref()).collect();
+    match Pathway::from_order(&values) {
+        Ok(p) => Ok((
+            values.iter().map(|&v| v as usize).collect(),
+            p.require_hamiltonian().map_err(MimicError::from)?,
+        )),
+        Err(e) => {
+            // Point at the offending entry when there is one.
+            let span = match &e {
+                wlc::WlcError::NeuronOutOfRange { neuron, .. } => order
+                    .get_ref()
+                    .iter()
+                    .find(|v| v.get_ref() == neuron)
+                    .map(|v| v.span()),
+                wlc::WlcError::RepeatedNeuron { neuron, .. } => order
+                    .get_ref()
+                    .iter()
+                    .filter(|v| *v.get_ref() == *neuron as i64)
+                    .nth(1)
+                    .map(|v| v.span()),
+                _ => None,
+            }
+            .unwrap_or_else(|| order.span());
+            src.error(
+                span,
+                key,
+                format!("{e}; the order lists every motif 1..=n exactly once"),
+            )
+        }
+    }
+}
+
+fn validate_teacher(src: &Source, raw: &Spanned<RawTeacher>) -> Result<TeacherConfig> {
+    let t = raw.get_ref();
+    let (order, pathway) = validate_order(src, "teacher.order", &t.order)?;
+    let n = order.len();
+    let rhythm = match (&t.alpha, &t.durations_s) {
+        (Some(_), Some(d)) => {
+            return src.error(
+                d.span(),
+                "teacher.durations_s",
+                "give exactly one of teacher.alpha and teacher.durations_s, not both",
+            );
+        }
+        (None, None) => {
+            return src.error(raw.span(), "teacher", "missing the rhythm: give exactly one of alpha = [...] (each in (0, 1)) or durations_s = [...] (seconds)");
+        }
+        (Some(alpha), None) => {
+            let values = check_list(
+                src,
+                "teacher.alpha",
+                alpha,
+                n,
+                |v| v > 0.0 && v < 1.0,
+                "the open interval (0, 1)",
+            )?;
+            TeacherRhythm::Alpha(Couplings::teacher(values)?)
+        }
+        (None, Some(d)) => TeacherRhythm::Durations(check_list(
+            src,
+            "teacher.durations_s",
+            d,
+            n,
+            |v| v > 0.0 && v.is_finite(),
+            "a finite duration > 0 seconds",
+        )?),
+    };
+    Ok(TeacherConfig {
+        order,
+        pathway,
+        rhythm,
+    })
+}
+
+/// Check a per-neuron list: length n and every entry allowed.
+fn check_list(
+    src: &Source,
+    key: &str,
+    list: &Spanned<Vec<Spanned<f64>>>,
+    n: usize,
+    ok: impl Fn(f64) -> bool,
+    allowed: &str,
+) -> Result<Vec<f64>> {
+    let values = list.get_ref();
+    if values.len() != n {
+        return src.error(
+            list.span(),
+            key,
+            format!(
+                "has {} entries but the order has {n} motifs (one value per motif, motif 1 first)",
+                values.len()
+            ),
+        );
+    }
+    for (j, v) in values.iter().enumerate() {
+        if !ok(*v.get_ref()) {
+            return src.error(
+                v.span(),
+                format!("{key}[{j}]"),
+                format!("{} is out of range: allowed {allowed}", v.get_ref()),
+            );
+        }
+    }
+    Ok(values.iter().map(|v| *v.get_ref()).collect())
+}
+
+fn validate_run(src: &Source, raw: Option<&RawRun>) -> Result<RunConfig> {
+    let Some(raw) = raw else {
+        return Ok(RunConfig {
+            periods: DEFAULT_PERIODS,
+            out: None,
+            sample_rate_hz: DEFAULT_SAMPLE_RATE_HZ,
+        });
+    };
+    let periods = match &raw.periods {
+        None => DEFAULT_PERIODS,
+        Some(p) => {
+            let v = *p.get_ref();
+            if !(1..=100_000).contains(&v) {
+                return src.error(
+                    p.span(),
+                    "run.periods",
+                    format!("{v} is out of range: allowed an integer 1..=100000"),
+                );
+            }
+            v as usize
+        }
+    };
+    let sample_rate_hz = match &raw.sample_rate_hz {
+        None => DEFAULT_SAMPLE_RATE_HZ,
+        Some(r) => {
+            let v = *r.get_ref();
+            if !(v > 0.0 && v <= 1e6) {
+                return src.error(
+                    r.span(),
+                    "run.sample_rate_hz",
+                    format!("{v} is out of range: allowed 0 < rate ≤ 1e6 Hz"),
+                );
+            }
+            v
+        }
+    };
+    Ok(RunConfig {
+        periods,
+        out: raw.out.as_ref().map(|o| PathBuf::from(o.get_ref())),
+        sample_rate_hz,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err(text: &str) -> String {
+        Config::parse(Path::new("c.toml"), text)
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn located_errors_name_key_value_and_range() {
+        assert_eq!(
+            err("[teacher]\norder = [1, 2, 2]\nalpha = [0.5, 0.5, 0.5]\n"),
+            "c.toml:2:16: teacher.order: neuron 2 appears more than once (an order must be a permutation of 1..=3); the order lists every motif 1..=n exactly once"
+        );
+        assert!(
+            err("[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5]\n")
+                .starts_with("c.toml:3:9: teacher.alpha: has 2 entries")
+        );
+        assert!(
+            err(
+                "[network]\nepsilon = -1.0\n[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5, 0.5]\n"
+            )
+            .starts_with("c.toml:2:11: network.epsilon: -1 is out of range")
+        );
+        assert!(
+            err("[teacher]\norder = [1, 2, 3]\nalpah = [0.5, 0.5, 0.5]\n")
+                .contains("unknown field `alpah`")
+        );
+        assert!(err("[teacher]\norder = [1, 2, 3]\n").contains("give exactly one of alpha"));
+        assert!(
+            err("[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5, 0.5]\n[run]\nperiods = 0\n")
+                .starts_with("c.toml:6:11: run.periods: 0 is out of range")
+        );
+        assert!(
+            err("[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5, 0.5]\n[run]\nperiods = 2.5\n")
+                .starts_with("c.toml:6:11:")
+        );
+    }
+
+    #[test]
+    fn defaults_apply() {
+        // Integers are accepted where seconds are expected.
+        let cfg = Config::parse(
+            Path::new("dir/pair.toml"),
+            "[teacher]\norder = [1, 2, 3]\ndurations_s = [1, 2, 3]\n",
+        )
+        .unwrap();
+        assert_eq!(
+            cfg.teacher.rhythm,
+            TeacherRhythm::Durations(vec![1.0, 2.0, 3.0])
+        );
+        assert_eq!(cfg.name, "pair");
+        assert_eq!(cfg.epsilon, DEFAULT_EPSILON);
+        assert_eq!(cfg.run.periods, DEFAULT_PERIODS);
+    }
+}

@@ -1,0 +1,87 @@
+//! Errors of the front door, split by who is at fault: the input (exit 2) or the run (exit 1).
+
+use std::path::PathBuf;
+
+/// Where in a config file something is wrong.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    /// The file.
+    pub file: PathBuf,
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}:{}", self.file.display(), self.line, self.column)
+    }
+}
+
+/// Everything `mimic` reports to its user.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum MimicError {
+    /// A config value that is wrong, with its place in the file.
+    #[error("{location}: {key}: {message}")]
+    Config {
+        /// Where.
+        location: Location,
+        /// The dotted key, e.g. `teacher.alpha[3]`.
+        key: String,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
+    /// A config that is not even valid TOML for our schema (syntax, type, unknown key).
+    #[error("{location}: {message}")]
+    Syntax {
+        /// Where.
+        location: Location,
+        /// The parser's message.
+        message: String,
+    },
+    /// A config file that cannot be read.
+    #[error("cannot read config {}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A bad command-line flag value.
+    #[error("{flag}: {message}")]
+    Flag {
+        /// The flag, e.g. `--alpha`.
+        flag: &'static str,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
+    /// The network or the learner failed while running.
+    #[error(transparent)]
+    Network(#[from] wlc::WlcError),
+    /// Writing an output failed.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+}
+
+impl MimicError {
+    /// The process exit status: 2 for bad input, 1 for a run that failed.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            MimicError::Config { .. }
+            | MimicError::Syntax { .. }
+            | MimicError::Read { .. }
+            | MimicError::Flag { .. } => 2,
+            MimicError::Network(_) | MimicError::Write { .. } => 1,
+        }
+    }
+}
+
+/// Result alias of the front door.
+pub type Result<T> = std::result::Result<T, MimicError>;

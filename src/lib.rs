@@ -1,0 +1,32 @@
+//! # mimic — one machine learns a sequence of behaviours by watching another
+//!
+//! The front door of the workspace: a TOML config ([`config`]) describes a teacher (and a
+//! learner), [`session`] wires them, [`cli`] is the `mimic` command line. The science lives
+//! in the crates [`wlc`] (the decision network) and `learning`; behaviours in
+//! `motifs-robot` and `motifs-audio`.
+//!
+//! ```
+//! use mimic::config::Config;
+//! let cfg = Config::parse(std::path::Path::new("pair.toml"), r#"
+//!     [teacher]
+//!     order = [1, 3, 2]
+//!     alpha = [0.2, 0.6, 0.8]
+//! "#).unwrap();
+//! let dir = std::env::temp_dir().join("mimic-doc-example");
+//! let result = mimic::session::run(&cfg, &dir).unwrap();
+//! assert_eq!(result.summary.teacher.observed_order, vec![1, 3, 2]);
+//! ```
+#![warn(missing_docs)]
+// `!(v > 0.0)` is deliberate throughout: unlike `v <= 0.0` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod cli;
+pub mod config;
+pub mod error;
+pub mod figures;
+pub mod output;
+pub mod plot;
+pub mod session;
+pub mod teacher;
+
+pub use wlc;
