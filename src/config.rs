@@ -21,7 +21,19 @@ pub const DEFAULT_SAMPLE_RATE_HZ: f64 = 20.0;
 struct RawConfig {
     network: Option<RawNetwork>,
     teacher: Spanned<RawTeacher>,
+    learner: Option<Spanned<RawLearner>>,
     run: Option<RawRun>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLearner {
+    seed: Option<Spanned<i64>>,
+    gamma0: Option<Spanned<Vec<Spanned<f64>>>>,
+    initial_order: Option<Spanned<Vec<Spanned<i64>>>>,
+    observe: Option<Spanned<String>>,
+    sample_rate_hz: Option<Spanned<f64>>,
+    noise: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -67,6 +79,27 @@ pub struct TeacherConfig {
     pub rhythm: TeacherRhythm,
 }
 
+/// Samples per second at which the learner observes the teacher when
+/// `learner.sample_rate_hz` is absent.
+pub const DEFAULT_LEARNER_RATE_HZ: f64 = 100.0;
+/// Range of the uniform draw of γ0 from `learner.seed` (paper: "random γ0", e.g. (1.6, 0.1, 2.3)).
+pub const GAMMA0_RANGE: (f64, f64) = (0.05, 2.5);
+
+/// The validated learner section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LearnerSection {
+    /// Seed of γ0 and of the observation noise.
+    pub seed: u64,
+    /// γ0 when given (else drawn from the seed).
+    pub gamma0: Option<Vec<f64>>,
+    /// σ0 as written (1-based), when given.
+    pub initial_order: Option<Vec<usize>>,
+    /// Observation rate, Hz (samples per second of teacher behaviour).
+    pub sample_rate_hz: f64,
+    /// Standard deviation of additive Gaussian observation noise on x.
+    pub noise: f64,
+}
+
 /// The validated run section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunConfig {
@@ -93,6 +126,8 @@ pub struct Config {
     pub time_scale_s: Option<f64>,
     /// The teacher.
     pub teacher: TeacherConfig,
+    /// The learner, when the config has one.
+    pub learner: Option<LearnerSection>,
     /// The run.
     pub run: RunConfig,
 }
@@ -194,6 +229,10 @@ impl Config {
             }
         };
         let teacher = validate_teacher(&src, &raw.teacher)?;
+        let learner = match &raw.learner {
+            Some(l) => Some(validate_learner(&src, l, teacher.order.len())?),
+            None => None,
+        };
         let run = validate_run(&src, raw.run.as_ref())?;
         let name = path
             .file_stem()
@@ -205,6 +244,7 @@ impl Config {
             epsilon,
             time_scale_s,
             teacher,
+            learner,
             run,
         })
     }
@@ -324,6 +364,96 @@ fn check_list(
         }
     }
     Ok(values.iter().map(|v| *v.get_ref()).collect())
+}
+
+fn validate_learner(src: &Source, raw: &Spanned<RawLearner>, n: usize) -> Result<LearnerSection> {
+    let l = raw.get_ref();
+    let seed = match &l.seed {
+        None => 0,
+        Some(s) => {
+            let v = *s.get_ref();
+            if v < 0 {
+                return src.error(
+                    s.span(),
+                    "learner.seed",
+                    format!("{v} is out of range: allowed an integer ≥ 0"),
+                );
+            }
+            v as u64
+        }
+    };
+    let gamma0 = match &l.gamma0 {
+        None => None,
+        Some(g) => Some(check_list(
+            src,
+            "learner.gamma0",
+            g,
+            n,
+            |v| v > 0.0 && v.is_finite(),
+            "a finite value > 0 (≥ 1 is allowed)",
+        )?),
+    };
+    let initial_order = match &l.initial_order {
+        None => None,
+        Some(o) => {
+            let (order, _) = validate_order(src, "learner.initial_order", o)?;
+            if order.len() != n {
+                return src.error(
+                    o.span(),
+                    "learner.initial_order",
+                    format!("has {} motifs but teacher.order has {n}", order.len()),
+                );
+            }
+            Some(order)
+        }
+    };
+    if let Some(obs) = &l.observe
+        && obs.get_ref() != "state"
+    {
+        return src.error(
+            obs.span(),
+            "learner.observe",
+            format!(
+                "{:?} is not available: allowed \"state\" (the teacher's activity x(t))",
+                obs.get_ref()
+            ),
+        );
+    }
+    let sample_rate_hz = match &l.sample_rate_hz {
+        None => DEFAULT_LEARNER_RATE_HZ,
+        Some(r) => {
+            let v = *r.get_ref();
+            if !(v > 0.0 && v <= 1e6) {
+                return src.error(
+                    r.span(),
+                    "learner.sample_rate_hz",
+                    format!("{v} is out of range: allowed 0 < rate ≤ 1e6 Hz"),
+                );
+            }
+            v
+        }
+    };
+    let noise = match &l.noise {
+        None => 0.0,
+        Some(s) => {
+            let v = *s.get_ref();
+            if !(v >= 0.0 && v < 1.0) {
+                return src.error(
+                    s.span(),
+                    "learner.noise",
+                    format!("{v} is out of range: allowed 0 ≤ noise < 1 (standard deviation of x)"),
+                );
+            }
+            v
+        }
+    };
+    Ok(LearnerSection {
+        seed,
+        gamma0,
+        initial_order,
+        sample_rate_hz,
+        noise,
+    })
 }
 
 fn validate_run(src: &Source, raw: Option<&RawRun>) -> Result<RunConfig> {

@@ -60,6 +60,14 @@ pub enum MimicError {
     /// The network or the learner failed while running.
     #[error(transparent)]
     Network(#[from] wlc::WlcError),
+    /// The learner did not find the teacher's wiring within the periods simulated.
+    #[error("the learner did not find the teacher's order within {periods} periods; what it learned is in {}", out.display())]
+    NotLearned {
+        /// Periods simulated.
+        periods: usize,
+        /// Where the outputs are.
+        out: PathBuf,
+    },
     /// Writing an output failed.
     #[error("cannot write {}: {source}", path.display())]
     Write {
@@ -78,7 +86,7 @@ impl MimicError {
             | MimicError::Syntax { .. }
             | MimicError::Read { .. }
             | MimicError::Flag { .. } => 2,
-            MimicError::Network(_) | MimicError::Write { .. } => 1,
+            MimicError::Network(_) | MimicError::Write { .. } | MimicError::NotLearned { .. } => 1,
         }
     }
 }

@@ -57,3 +57,172 @@ pub fn activity_chart(title: &str, rec: &Recording, n: usize) -> Chart {
 pub fn activity_svg(rec: &Recording, n: usize, title: &str) -> String {
     figure(&[activity_chart(title, rec, n)], 1100.0, 340.0)
 }
+
+/// `learning.svg`, like the paper's Fig. 3: γ(t) converging to α (dashed), the error
+/// max_j |γ_j − α_j| on a log scale with the slope −κ drawn, and teacher vs learner activity.
+pub fn learning_svg(
+    times: &[f64],
+    gamma: &[Vec<f64>],
+    alpha: &[f64],
+    kappa_per_s: Option<f64>,
+    teacher: &Recording,
+    learner: &Recording,
+) -> String {
+    let n = alpha.len();
+    let mut series = Vec::new();
+    for j in 0..n {
+        series.push(Series {
+            label: format!("γ{}", j + 1),
+            color: color(j, n),
+            points: times.iter().zip(gamma).map(|(&t, g)| (t, g[j])).collect(),
+            dashed: false,
+        });
+        let end = times.last().copied().unwrap_or(0.0);
+        series.push(Series {
+            label: format!("α{}", j + 1),
+            color: color(j, n),
+            points: vec![(0.0, alpha[j]), (end, alpha[j])],
+            dashed: true,
+        });
+    }
+    let lo = gamma
+        .iter()
+        .flatten()
+        .cloned()
+        .fold(0.0f64, f64::min)
+        .max(-1.0);
+    let hi = gamma
+        .iter()
+        .flatten()
+        .cloned()
+        .fold(1.0f64, f64::max)
+        .min(3.0);
+    let a = Chart {
+        title: "A  learner couplings γ(t) (solid) and teacher α (dashed)".into(),
+        x_label: "time (s)".into(),
+        y_label: "coupling".into(),
+        series,
+        y_range: Some((lo, hi)),
+        ..Default::default()
+    };
+    let err: Vec<(f64, f64)> = times
+        .iter()
+        .zip(gamma)
+        .map(|(&t, g)| {
+            (
+                t,
+                g.iter()
+                    .zip(alpha)
+                    .map(|(g, a)| (g - a).abs())
+                    .fold(0.0, f64::max)
+                    .max(1e-16),
+            )
+        })
+        .collect();
+    let mut b_series = vec![Series {
+        label: "max |γ−α|".into(),
+        color: "#222".into(),
+        points: err.clone(),
+        dashed: false,
+    }];
+    if let (Some(k), Some(&(t_end, e_end))) = (kappa_per_s, err.last()) {
+        // The slope −κ through the final error, drawn back over the tuning phase.
+        let span = (t_end * 0.6).min(30.0 / k.max(1e-12));
+        b_series.push(Series {
+            label: "slope −κ".into(),
+            color: "#d62728".into(),
+            points: vec![(t_end - span, e_end * (k * span).exp()), (t_end, e_end)],
+            dashed: true,
+        });
+    }
+    let b = Chart {
+        title: "B  exponential convergence (dashed: slope −κ)".into(),
+        x_label: "time (s)".into(),
+        y_label: "max |γ − α|".into(),
+        series: b_series,
+        log_y: true,
+        ..Default::default()
+    };
+    let c = activity_chart("C  teacher activity x(t)", teacher, n);
+    let d = activity_chart("D  learner activity y(t)", learner, n);
+    figure(&[a, b, c, d], 1100.0, 300.0)
+}
+
+/// `graph.svg`, like the paper's Fig. 4: the learner's graph per iteration; filled red arrows
+/// newly found edges, light red previously found ones, grey dashed wrong ones.
+pub fn graph_svg(n: usize, reports: &[learning::IterationReport]) -> String {
+    use std::fmt::Write;
+    let rewiring: Vec<&learning::IterationReport> = reports
+        .iter()
+        .filter(|r| matches!(r.phase, learning::Phase::Rewiring { .. }))
+        .collect();
+    let cols = rewiring.len().clamp(1, 4);
+    let rows = rewiring.len().div_ceil(cols).max(1);
+    let (pw, ph) = (280.0, 310.0);
+    let (w, h) = (pw * cols as f64, ph * rows as f64);
+    let mut svg = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/><defs><marker id="ar" viewBox="0 0 10 10" refX="10" refY="5" markerWidth="7" markerHeight="7" orient="auto"><path d="M0,0L10,5L0,10z" fill="context-stroke"/></marker></defs>"#
+    );
+    for (k, r) in rewiring.iter().enumerate() {
+        let (ox, oy) = (pw * (k % cols) as f64, ph * (k / cols) as f64);
+        let (cx, cy, rad) = (ox + pw / 2.0, oy + 150.0, 105.0);
+        let pos = |j: usize| {
+            let a = std::f64::consts::TAU * j as f64 / n as f64 - std::f64::consts::FRAC_PI_2;
+            (cx + rad * a.cos(), cy + rad * a.sin())
+        };
+        let _ = write!(
+            svg,
+            r#"<text x="{:.1}" y="{:.1}" font-size="14" font-weight="bold">Iteration {}</text>"#,
+            ox + 12.0,
+            oy + 22.0,
+            r.iteration
+        );
+        let mut edges: Vec<(usize, usize, &str, &str, f64)> = Vec::new();
+        edges.extend(r.wrong.iter().map(|&(a, b)| (a, b, "#999", "4,3", 1.2)));
+        edges.extend(
+            r.confirmed_before
+                .iter()
+                .map(|&(a, b)| (a, b, "#f2a0a0", "", 2.0)),
+        );
+        edges.extend(
+            r.newly_found
+                .iter()
+                .map(|&(a, b)| (a, b, "#d62728", "", 3.0)),
+        );
+        for (a, b, col, dash, width) in edges {
+            let ((x1, y1), (x2, y2)) = (pos(a), pos(b));
+            let (dx, dy) = (x2 - x1, y2 - y1);
+            let len = (dx * dx + dy * dy).sqrt().max(1e-9);
+            let s = 12.0 / len;
+            let _ = write!(
+                svg,
+                r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{col}" stroke-width="{width}" stroke-dasharray="{dash}" marker-end="url(#ar)"/>"#,
+                x1 + dx * s,
+                y1 + dy * s,
+                x2 - dx * s,
+                y2 - dy * s
+            );
+        }
+        for j in 0..n {
+            let (x, y) = pos(j);
+            let _ = write!(
+                svg,
+                r##"<circle cx="{x:.1}" cy="{y:.1}" r="11" fill="white" stroke="#333"/><text x="{x:.1}" y="{:.1}" font-size="11" text-anchor="middle">{}</text>"##,
+                y + 4.0,
+                j + 1
+            );
+        }
+        let order = crate::metrics::order_from(&r.sigma, 0);
+        let text: Vec<String> = order.iter().map(|j| j.to_string()).collect();
+        let _ = write!(
+            svg,
+            r#"<text x="{cx:.1}" y="{:.1}" font-size="10" text-anchor="middle">σ: {} · found {}, wrong {}</text>"#,
+            oy + ph - 22.0,
+            text.join("→"),
+            r.newly_found.len() + r.confirmed_before.len(),
+            r.wrong.len()
+        );
+    }
+    svg.push_str("</svg>\n");
+    svg
+}

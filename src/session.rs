@@ -1,12 +1,16 @@
 //! One run of a config: the teacher, its recording, the summary and the pictures.
 
-use crate::config::Config;
+use crate::config::{Config, LearnerSection};
 use crate::error::Result;
 use crate::figures;
+use crate::metrics;
 use crate::output::{OutputDir, csv};
+use crate::pair::{PairRecording, run_pair, wiring_complete};
 use crate::teacher::{Recording, Teacher, record};
+use learning::Phase;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
+use wlc::{Couplings, MeasureOptions, Network, Pathway, measure_durations};
 
 /// The teacher section of `summary.json` (keys are public surface: keep them).
 #[derive(Debug, Clone, Serialize)]
@@ -55,10 +59,87 @@ pub struct Summary {
     pub network: NetworkSummary,
     /// The teacher.
     pub teacher: TeacherSummary,
+    /// The learner, when the config has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub learner: Option<LearnerSummary>,
+    /// How the wiring was found.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rewiring: Option<RewiringSummary>,
+    /// How the durations were learned.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub timing: Option<TimingSummary>,
     /// Periods simulated.
     pub periods: usize,
     /// Files written beside the summary.
     pub files: Vec<String>,
+}
+
+/// The learner section of `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct LearnerSummary {
+    /// The learner's final wiring as an order, 1-based, starting at the teacher's first motif.
+    pub order: Vec<usize>,
+    /// Final couplings γ per motif.
+    pub gamma: Vec<f64>,
+    /// γ0 per motif.
+    pub gamma0: Vec<f64>,
+    /// On-times of the learner's final network, seconds per motif (`null` when it does not
+    /// cycle, e.g. wiring incomplete or some γ_j outside (0, 1)).
+    pub durations_s: Option<Vec<f64>>,
+    /// Relative error of each learned duration against the teacher's.
+    pub duration_errors: Option<Vec<f64>>,
+    /// The teacher's period as the learner estimated it from the observations, seconds.
+    pub period_estimate_s: Option<f64>,
+    /// Final phase: warmup, rewiring, tuning or converged.
+    pub phase: String,
+    /// Observation rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Observation noise added (standard deviation of x).
+    pub noise: f64,
+    /// Noise standard deviation the learner estimated from its observations.
+    pub noise_estimate: f64,
+    /// Edge threshold in force at the end.
+    pub edge_threshold: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// The rewiring section of `summary.json` (paper Theorems 2–3).
+#[derive(Debug, Clone, Serialize)]
+pub struct RewiringSummary {
+    /// S1 iterations until the wiring was complete (`null` if it never was).
+    pub iterations: Option<usize>,
+    /// Theorem 3's bound, n − 1.
+    pub bound: usize,
+    /// Per S1 iteration, the newly confirmed edges as 1-based `[from, to]`.
+    pub edges_found: Vec<Vec<[usize; 2]>>,
+    /// Per S1 iteration, the largest residual e_j among accepted edges and the smallest among
+    /// rejected ones (`null` when there were none): the margin of the decision.
+    pub residual_margin: Vec<[Option<f64>; 2]>,
+    /// True when the learner's final wiring is the teacher's (W_y = W_x).
+    pub converged: bool,
+}
+
+/// The timing section of `summary.json` (paper Theorem 1).
+#[derive(Debug, Clone, Serialize)]
+pub struct TimingSummary {
+    /// κ = min_j ⟨p_j⟩ (paper eq. 13) estimated by the learner over its last full period,
+    /// per model time unit.
+    pub kappa: Option<f64>,
+    /// The decay rate of max_j |γ_j − α_j| measured over the tuning phase, per model time unit.
+    pub measured_decay_rate: Option<f64>,
+    /// max_j |γ_j − α_j| at the end.
+    pub max_gamma_error: f64,
+    /// Teacher periods until max_j |γ_j − α_j| < 1e-3 for good.
+    #[serde(rename = "periods_to_1e-3")]
+    pub periods_to_1e_3: Option<f64>,
+    /// Teacher periods until every γ_j is in (0, 1) for good.
+    pub periods_to_gamma_in_unit_interval: Option<f64>,
+    /// Teacher periods until the learner's own network follows the teacher's switches with a
+    /// constant phase lag (paper eq. 7).
+    pub periods_to_lock: Option<f64>,
+    /// That phase lag, seconds.
+    pub phase_lag_s: Option<f64>,
 }
 
 /// The config echo of a summary.
@@ -94,20 +175,35 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
     let teacher = Teacher::from_config(cfg)?;
     let n = teacher.network.len();
     let seconds = cfg.run.periods as f64 * teacher.period_s();
-    let rec = record(
-        teacher.network.clone(),
-        &teacher.initial_state(),
-        seconds,
-        teacher.time_scale_s,
-        cfg.run.sample_rate_hz,
-    )?;
     let mut dir = OutputDir::create(out)?;
+    let (rec, learned) = match &cfg.learner {
+        None => {
+            let rec = record(
+                teacher.network.clone(),
+                &teacher.initial_state(),
+                seconds,
+                teacher.time_scale_s,
+                cfg.run.sample_rate_hz,
+            )?;
+            (rec, None)
+        }
+        Some(section) => {
+            let pair = run_pair(cfg, &teacher, section, seconds)?;
+            let sections = learned_sections(cfg, &teacher, section, &pair);
+            write_pair_outputs(&mut dir, &teacher, &pair, &sections.2)?;
+            (pair.teacher.clone(), Some(sections))
+        }
+    };
     dir.write("activity.csv", activity_csv(&rec, n).as_bytes())?;
     let title = format!("teacher activity: order {:?}", cfg.teacher.order);
     dir.write(
         "activity.svg",
         figures::activity_svg(&rec, n, &title).as_bytes(),
     )?;
+    let (learner, rewiring, timing) = match learned {
+        Some((l, r, t)) => (Some(l), Some(r), Some(t)),
+        None => (None, None, None),
+    };
     let summary = Summary {
         mimic_version: env!("CARGO_PKG_VERSION").to_string(),
         config: ConfigEcho {
@@ -136,6 +232,9 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
             },
             calibration_simulations: teacher.calibration.as_ref().map(|c| c.simulations),
         },
+        learner,
+        rewiring,
+        timing,
         periods: cfg.run.periods,
         files: {
             let mut f = dir.written().to_vec();
@@ -149,6 +248,183 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
         summary,
         out: out.to_path_buf(),
     })
+}
+
+fn phase_name(p: Phase) -> String {
+    match p {
+        Phase::Warmup => "warmup".into(),
+        Phase::Rewiring { iteration } => format!("rewiring (iteration {iteration})"),
+        Phase::Tuning => "tuning".into(),
+        Phase::Converged => "converged".into(),
+    }
+}
+
+fn learned_sections(
+    cfg: &Config,
+    teacher: &Teacher,
+    section: &LearnerSection,
+    pair: &PairRecording,
+) -> (LearnerSummary, RewiringSummary, TimingSummary) {
+    let n = teacher.network.len();
+    let scale = teacher.time_scale_s;
+    let period_s = teacher.period_s();
+    let l = &pair.final_learner;
+    let alpha = teacher.network.couplings();
+    let sigma = l.sigma().to_vec();
+    let first = cfg.teacher.order[0] - 1;
+    let wiring_right = sigma.as_slice() == teacher.network.pathway().successors();
+    // The learner's own rhythm, measured afresh from its final network when it can cycle.
+    let durations_s = Pathway::from_successors(sigma.clone())
+        .ok()
+        .filter(|p| p.is_hamiltonian())
+        .and_then(|p| {
+            Network::new(
+                p,
+                Couplings::any_finite(l.gamma().to_vec()).ok()?,
+                cfg.epsilon,
+            )
+            .ok()
+        })
+        .filter(|_| l.gamma().iter().all(|g| *g > 0.0 && *g < 1.0))
+        .and_then(|net| measure_durations(&net, &MeasureOptions::default()).ok())
+        .map(|d| d.seconds(scale));
+    let teacher_d = teacher.durations.seconds(scale);
+    let duration_errors = durations_s
+        .as_ref()
+        .map(|d| d.iter().zip(&teacher_d).map(|(a, b)| (a - b) / b).collect());
+    let rewiring_reports: Vec<&learning::IterationReport> = pair
+        .events
+        .iter()
+        .filter(|r| matches!(r.phase, Phase::Rewiring { .. }))
+        .collect();
+    let edges_found = rewiring_reports
+        .iter()
+        .map(|r| r.newly_found.iter().map(|&(a, b)| [a + 1, b + 1]).collect())
+        .collect();
+    let residual_margin = rewiring_reports
+        .iter()
+        .map(|r| {
+            let accepted = |j: usize| !r.wrong.iter().any(|e| e.0 == j);
+            let max_true = (0..n)
+                .filter(|&j| accepted(j))
+                .map(|j| r.fits[j].residual)
+                .reduce(f64::max);
+            let min_false = (0..n)
+                .filter(|&j| !accepted(j))
+                .map(|j| r.fits[j].residual)
+                .reduce(f64::min);
+            [max_true, min_false]
+        })
+        .collect();
+    let times = &pair.teacher.trace.t;
+    let err = |g: &Vec<f64>| {
+        g.iter()
+            .zip(alpha)
+            .map(|(g, a)| (g - a).abs())
+            .fold(0.0, f64::max)
+    };
+    let max_gamma_error = err(&l.gamma().to_vec());
+    // Decay rate from the error at the ends of the tuning periods (model units).
+    let tuning_points: Vec<(f64, f64)> = pair
+        .events
+        .iter()
+        .filter(|r| matches!(r.phase, Phase::Tuning | Phase::Converged))
+        .filter_map(|r| {
+            let k = times.iter().position(|&t| t >= r.t_end * scale)?;
+            Some((r.t_end, err(&pair.gamma[k])))
+        })
+        .collect();
+    let measured_decay_rate = metrics::log_slope(&tuning_points, 1e-11).map(|s| -s);
+    let lock = metrics::lock_time(
+        &pair.teacher.switches,
+        &pair.learner.switches,
+        0.02 * period_s,
+    );
+    let phase_lag_s = lock.and_then(|_| {
+        let last = pair.learner.switches.last()?;
+        let t =
+            pair.teacher.switches.iter().rev().find(|t| {
+                t.from == last.from && t.to == last.to && t.t <= last.t + 0.02 * period_s
+            })?;
+        Some(last.t - t.t)
+    });
+    (
+        LearnerSummary {
+            order: metrics::order_from(&sigma, first),
+            gamma: l.gamma().to_vec(),
+            gamma0: pair.gamma0.clone(),
+            durations_s,
+            duration_errors,
+            period_estimate_s: l.period().map(|p| p * scale),
+            phase: phase_name(l.phase()),
+            sample_rate_hz: section.sample_rate_hz,
+            noise: section.noise,
+            noise_estimate: l.noise_sd(),
+            edge_threshold: l.threshold(),
+            seed: section.seed,
+        },
+        RewiringSummary {
+            iterations: l.iterations(),
+            bound: n - 1,
+            edges_found,
+            residual_margin,
+            converged: wiring_right && wiring_complete(l.phase()),
+        },
+        TimingSummary {
+            kappa: l.kappa(),
+            measured_decay_rate,
+            max_gamma_error,
+            periods_to_1e_3: metrics::settled_from(times, &pair.gamma, |g| err(g) < 1e-3)
+                .map(|t| t / period_s),
+            periods_to_gamma_in_unit_interval: metrics::settled_from(times, &pair.gamma, |g| {
+                g.iter().all(|v| *v > 0.0 && *v < 1.0)
+            })
+            .map(|t| t / period_s),
+            periods_to_lock: lock.map(|t| t / period_s),
+            phase_lag_s,
+        },
+    )
+}
+
+fn write_pair_outputs(
+    dir: &mut OutputDir,
+    teacher: &Teacher,
+    pair: &PairRecording,
+    timing: &TimingSummary,
+) -> Result<()> {
+    let n = teacher.network.len();
+    let mut header = vec!["t".to_string()];
+    header.extend((1..=n).map(|j| format!("gamma{j}")));
+    header.push("max_abs_error".into());
+    let alpha = teacher.network.couplings();
+    let rows = pair.teacher.trace.t.iter().zip(&pair.gamma).map(|(&t, g)| {
+        let mut row = vec![t];
+        row.extend_from_slice(g);
+        row.push(
+            g.iter()
+                .zip(alpha)
+                .map(|(g, a)| (g - a).abs())
+                .fold(0.0, f64::max),
+        );
+        row
+    });
+    dir.write("gamma.csv", csv(&header, rows).as_bytes())?;
+    dir.write(
+        "learner_activity.csv",
+        activity_csv(&pair.learner, n).as_bytes(),
+    )?;
+    let kappa_per_s = timing.kappa.map(|k| k / teacher.time_scale_s);
+    let svg = figures::learning_svg(
+        &pair.teacher.trace.t,
+        &pair.gamma,
+        alpha,
+        kappa_per_s,
+        &pair.teacher,
+        &pair.learner,
+    );
+    dir.write("learning.svg", svg.as_bytes())?;
+    dir.write("graph.svg", figures::graph_svg(n, &pair.events).as_bytes())?;
+    Ok(())
 }
 
 fn activity_csv(rec: &Recording, n: usize) -> String {

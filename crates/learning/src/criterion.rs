@@ -1,0 +1,245 @@
+//! The edge criterion of paper eq. 19–23 (Theorem 2): per teacher period, regress γ_j on
+//! f_j = exp(−∫p_j) and test the residual e_j(δ*).
+//!
+//! On a true edge γ_j(t) = α_j + (γ_j(t_k) − α_j) f_j(t) exactly, so e_j(δ*) = 0 up to the
+//! integration and sampling error; on a false edge γ_j is not affine in f_j and e_j > 0.
+//! The regression uses `F = 1 − f = −expm1(−P)` (the residual is invariant under affine
+//! changes of the regressor, and `expm1` keeps precision while P ≪ 1) and shifts γ by its
+//! value at the start of the interval, so the sums stay small and cancellation-free.
+
+/// The least-squares fit of one edge over one interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeFit {
+    /// e_j(δ*) of paper eq. 20: half the mean squared residual of γ_j against δ1 + δ2 f_j.
+    pub residual: f64,
+    /// δ1*, the intercept in f: on a true edge it is α_j (paper App. B), the learner's own
+    /// estimate of the teacher's coupling.
+    pub intercept: f64,
+    /// δ2*, the slope in f.
+    pub slope: f64,
+    /// ⟨p_j⟩ over the interval (paper eq. 13).
+    pub mean_p: f64,
+    /// Variance of γ_j over the interval.
+    pub variance: f64,
+}
+
+/// Running time-weighted sums for the regression of every edge over one interval.
+///
+/// ```
+/// use learning::EdgeRegression;
+/// let mut reg = EdgeRegression::new(1);
+/// reg.start(&[0.5]);
+/// // γ = 0.2 + 0.3 f exactly, f = e^{-P}: the residual vanishes and δ1 = 0.2.
+/// let mut p_total = 0.0;
+/// for k in 1..=100 {
+///     let dp = 0.01 * (k as f64 * 0.1).sin().abs();
+///     p_total += dp;
+///     reg.add(0.1, &[0.2 + 0.3 * (-p_total).exp()], &[dp]);
+/// }
+/// let fit = reg.finish()[0];
+/// assert!(fit.residual < 1e-20);
+/// assert!((fit.intercept - 0.2).abs() < 1e-9);
+/// ```
+#[derive(Debug, Clone)]
+pub struct EdgeRegression {
+    weight: f64,
+    shift: Vec<f64>,
+    p_total: Vec<f64>,
+    last_g: Vec<f64>,
+    last_f: Vec<f64>,
+    // Per edge: Σw g, Σw F, Σw g², Σw F², Σw gF (g shifted).
+    sums: Vec<[f64; 5]>,
+}
+
+impl EdgeRegression {
+    /// Accumulators for `n` edges.
+    pub fn new(n: usize) -> Self {
+        Self {
+            weight: 0.0,
+            shift: vec![0.0; n],
+            p_total: vec![0.0; n],
+            last_g: vec![0.0; n],
+            last_f: vec![0.0; n],
+            sums: vec![[0.0; 5]; n],
+        }
+    }
+
+    /// Begin an interval at the current γ.
+    pub fn start(&mut self, gamma: &[f64]) {
+        self.weight = 0.0;
+        self.shift.copy_from_slice(gamma);
+        self.p_total.iter_mut().for_each(|p| *p = 0.0);
+        self.last_g.iter_mut().for_each(|g| *g = 0.0);
+        self.last_f.iter_mut().for_each(|f| *f = 0.0);
+        self.sums.iter_mut().for_each(|s| *s = [0.0; 5]);
+    }
+
+    /// Length of the interval so far (model units).
+    pub fn duration(&self) -> f64 {
+        self.weight
+    }
+
+    /// Add a step of length `h` ending at γ `gamma` with `∫p` over the step `delta_p`
+    /// (trapezoidal weights).
+    pub fn add(&mut self, h: f64, gamma: &[f64], delta_p: &[f64]) {
+        if h <= 0.0 {
+            return;
+        }
+        self.weight += h;
+        let w = 0.5 * h;
+        for j in 0..self.sums.len() {
+            self.p_total[j] += delta_p[j];
+            let g = gamma[j] - self.shift[j];
+            let f = -(-self.p_total[j]).exp_m1();
+            let (ga, fa) = (self.last_g[j], self.last_f[j]);
+            let s = &mut self.sums[j];
+            s[0] += w * (ga + g);
+            s[1] += w * (fa + f);
+            s[2] += w * (ga * ga + g * g);
+            s[3] += w * (fa * fa + f * f);
+            s[4] += w * (ga * fa + g * f);
+            self.last_g[j] = g;
+            self.last_f[j] = f;
+        }
+    }
+
+    /// The fits of every edge over the interval so far.
+    pub fn finish(&self) -> Vec<EdgeFit> {
+        let w = self.weight.max(f64::MIN_POSITIVE);
+        self.sums
+            .iter()
+            .enumerate()
+            .map(|(j, s)| {
+                let (mg, mf) = (s[0] / w, s[1] / w);
+                let var_g = (s[2] / w - mg * mg).max(0.0);
+                let var_f = (s[3] / w - mf * mf).max(0.0);
+                let cov = s[4] / w - mg * mf;
+                let (explained, c1) = if var_f > 1e-300 {
+                    ((cov * cov / var_f).min(var_g), cov / var_f)
+                } else {
+                    (0.0, 0.0)
+                };
+                // γ = c0 + c1 F = (c0 + c1) − c1 f: intercept in f is c0 + c1.
+                let c0 = mg - c1 * mf;
+                EdgeFit {
+                    residual: 0.5 * (var_g - explained),
+                    intercept: self.shift[j] + c0 + c1,
+                    slope: -c1,
+                    mean_p: self.p_total[j] / w,
+                    variance: var_g,
+                }
+            })
+            .collect()
+    }
+}
+
+/// The decision "edge j → σ(j) is the teacher's": `residual ≤ threshold`.
+///
+/// The threshold is absolute, not relative (1 − r² looks scale-free but is 0/0 once γ_j has
+/// converged). Measured with `examples/edge_margins.rs` over random teachers (crate docs,
+/// "Edge criterion: measured margins"): noise-free, true edges stay below ~1e-9 at a sampling
+/// step of 0.125 model units (shrinking like h⁴), false edges above ~0.027/n (5e-4 at n = 50,
+/// 2.7e-4 at n = 100). The default 1e-6 sits between, 100× above the true edges at twice that
+/// step and 27× below the false edges even at n = 1000.
+///
+/// Observation noise of standard deviation s adds about 0.4·n·s² to a true edge's residual
+/// (the noise enters γ_j through x_{σ(j)} and the integral of Σx), so the learner raises the
+/// threshold to `NOISE_FACTOR · n · ŝ²` with ŝ estimated from the observations themselves
+/// ([`NoiseFloor`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeCriterion {
+    /// Smallest threshold used: the noise-free decision level.
+    pub threshold: f64,
+    /// Adapt the threshold to the estimated observation noise.
+    pub adapt_to_noise: bool,
+}
+
+impl EdgeCriterion {
+    /// The noise-free decision level.
+    pub const DEFAULT_THRESHOLD: f64 = 1e-6;
+    /// Multiple of the expected noise contribution `n·s²` that the threshold keeps above it.
+    pub const NOISE_FACTOR: f64 = 3.0;
+
+    /// The threshold in force for `n` neurons and an estimated noise standard deviation.
+    pub fn threshold_for(&self, n: usize, noise_sd: f64) -> f64 {
+        if self.adapt_to_noise {
+            self.threshold
+                .max(Self::NOISE_FACTOR * n as f64 * noise_sd * noise_sd)
+        } else {
+            self.threshold
+        }
+    }
+}
+
+impl Default for EdgeCriterion {
+    fn default() -> Self {
+        Self {
+            threshold: Self::DEFAULT_THRESHOLD,
+            adapt_to_noise: true,
+        }
+    }
+}
+
+/// Estimates the standard deviation of additive observation noise from the samples: the
+/// median absolute third difference of one component per sample (rotating through the
+/// neurons). For white noise `Δ³x` has standard deviation `√20·s`; a smooth WLC trajectory
+/// contributes `h³x'''`, negligible for most samples, which sit near saddles, and the median
+/// ignores the rest.
+///
+/// ```
+/// use learning::NoiseFloor;
+/// let mut floor = NoiseFloor::default();
+/// let mut state = 1u64;
+/// for k in 0..6000 {
+///     // A smooth signal plus uniform noise of standard deviation 1e-3 on every component.
+///     let mut x = [(k as f64 * 0.01).sin(), 0.5, 0.2];
+///     for v in x.iter_mut() {
+///         state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+///         let u = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+///         *v += u * 1e-3 * 12f64.sqrt();
+///     }
+///     floor.observe(&x);
+/// }
+/// let s = floor.estimate();
+/// assert!(s > 0.7e-3 && s < 1.3e-3, "{s}");
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct NoiseFloor {
+    history: Vec<Vec<f64>>,
+    values: Vec<f64>,
+    next: usize,
+}
+
+impl NoiseFloor {
+    /// Feed one observation.
+    pub fn observe(&mut self, x: &[f64]) {
+        if self.history.len() == 4 {
+            self.history.remove(0);
+        }
+        self.history.push(x.to_vec());
+        if self.history.len() == 4 {
+            let i = self.next % x.len();
+            self.next += 1;
+            let h = &self.history;
+            let d3 = h[3][i] - 3.0 * h[2][i] + 3.0 * h[1][i] - h[0][i];
+            self.values.push(d3.abs());
+        }
+    }
+
+    /// The estimate over the samples since the last [`NoiseFloor::clear`]; 0 before 4 samples.
+    pub fn estimate(&self) -> f64 {
+        if self.values.is_empty() {
+            return 0.0;
+        }
+        let mut v = self.values.clone();
+        let mid = v.len() / 2;
+        let (_, median, _) = v.select_nth_unstable_by(mid, f64::total_cmp);
+        // median |N(0, 20 s²)| = 0.6745 · √20 · s
+        *median / (0.6745 * 20f64.sqrt())
+    }
+
+    /// Forget the collected differences (keeps the last samples).
+    pub fn clear(&mut self) {
+        self.values.clear();
+    }
+}

@@ -1,0 +1,393 @@
+//! The streaming learner: algorithm S0–S2 of paper sec. IV.D, fed one observation at a time.
+
+use crate::criterion::{EdgeCriterion, EdgeFit, EdgeRegression, NoiseFloor};
+use crate::period::OnsetDetector;
+use crate::rewiring::Rewiring;
+use crate::timing::TimingRule;
+use wlc::{Couplings, Network, Pathway, Solver, Tolerances, WlcError};
+
+/// Where the learner is in algorithm S0–S2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Before the first onset of the reference neuron: timing rule running, no decision yet.
+    Warmup,
+    /// Step S1, testing the wiring during iteration `k` (1-based).
+    Rewiring {
+        /// The iteration.
+        iteration: usize,
+    },
+    /// Step S2: the wiring is the teacher's; γ converges (Theorem 1).
+    Tuning,
+    /// γ has converged: every edge's γ_j is within the tolerance of its estimate of α_j.
+    Converged,
+}
+
+/// Settings of a [`Learner`].
+///
+/// | field | default | meaning |
+/// |---|---|---|
+/// | `epsilon` | — | ε of the learner's network (the same hard-wired value as the teacher's) |
+/// | `gamma0` | — | initial couplings, each finite and > 0 |
+/// | `initial_order` | 1→2→…→n | σ0, 0-based cycle |
+/// | `criterion` | [`EdgeCriterion::default`] | true-edge test |
+/// | `switch_margin` | 0.05 | hysteresis of the onset detector |
+/// | `converged_tol` | 1e-4 | max \|γ_j − α̂_j\| that counts as converged |
+/// | `own_network` | true | also integrate the learner's own network y(t) |
+#[derive(Debug, Clone, PartialEq)]
+pub struct LearnerConfig {
+    /// ε of the learner's network.
+    pub epsilon: f64,
+    /// γ0 per neuron.
+    pub gamma0: Vec<f64>,
+    /// σ0 as a 0-based cycle; `None` for 1→2→…→n.
+    pub initial_order: Option<Vec<usize>>,
+    /// The edge test.
+    pub criterion: EdgeCriterion,
+    /// Hysteresis of the winner tracking.
+    pub switch_margin: f64,
+    /// Convergence tolerance on γ.
+    pub converged_tol: f64,
+    /// Integrate y(t) too.
+    pub own_network: bool,
+}
+
+impl LearnerConfig {
+    /// Defaults for a given ε and γ0.
+    pub fn new(epsilon: f64, gamma0: Vec<f64>) -> Self {
+        Self {
+            epsilon,
+            gamma0,
+            initial_order: None,
+            criterion: EdgeCriterion::default(),
+            switch_margin: 0.05,
+            converged_tol: 1e-4,
+            own_network: true,
+        }
+    }
+}
+
+/// What one finished interval taught the learner (one entry of the event log).
+#[derive(Debug, Clone, PartialEq)]
+pub struct IterationReport {
+    /// The S1 iteration (1-based); in S2 the number of the tuning period after the last one.
+    pub iteration: usize,
+    /// Phase during the interval.
+    pub phase: Phase,
+    /// Interval start and end (model units).
+    pub t_start: f64,
+    /// End of the interval.
+    pub t_end: f64,
+    /// The wiring tested (0-based successors).
+    pub sigma: Vec<usize>,
+    /// Per-edge fits.
+    pub fits: Vec<EdgeFit>,
+    /// Edges confirmed for the first time in this interval, 0-based `(from, to)`.
+    pub newly_found: Vec<(usize, usize)>,
+    /// Edges confirmed before and still right.
+    pub confirmed_before: Vec<(usize, usize)>,
+    /// Edges found wrong.
+    pub wrong: Vec<(usize, usize)>,
+}
+
+/// The learner of paper sec. IV: watches a teacher's activity and rewires and tunes its own
+/// network.
+///
+/// ```
+/// use learning::{Learner, LearnerConfig, Phase};
+/// use wlc::{Couplings, Network, Pathway, Solver, Tolerances, initial_state};
+/// let teacher = Network::new(Pathway::from_order(&[1, 3, 2]).unwrap(),
+///     Couplings::teacher(vec![0.2, 0.6, 0.8]).unwrap(), 1e-4).unwrap();
+/// let mut solver = Solver::new(teacher, 0.0, &initial_state(3, 0, 1e-4), Tolerances::default()).unwrap();
+/// let mut learner = Learner::new(LearnerConfig::new(1e-4, vec![1.6, 0.1, 2.3])).unwrap();
+/// let mut x = vec![0.0; 3];
+/// for k in 0..40_000 {
+///     let t = k as f64 * 0.05;
+///     solver.sample(t, &mut x).unwrap();
+///     learner.observe(t, &x).unwrap();
+/// }
+/// assert_eq!(learner.sigma(), &[2, 0, 1]); // 1 → 3 → 2
+/// assert!(matches!(learner.phase(), Phase::Tuning | Phase::Converged));
+/// assert!((learner.gamma()[0] - 0.2).abs() < 1e-3);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Learner {
+    config: LearnerConfig,
+    phase: Phase,
+    wiring: Rewiring,
+    confirmed: Vec<bool>,
+    timing: TimingRule,
+    regression: EdgeRegression,
+    onsets: OnsetDetector,
+    events: Vec<IterationReport>,
+    own: Option<Solver<Network>>,
+    interval_start: f64,
+    kappa: Option<f64>,
+    last_fits: Option<Vec<EdgeFit>>,
+    iterations: Option<usize>,
+    delta_p: Vec<f64>,
+    tuning_periods: usize,
+    noise: NoiseFloor,
+    noise_sd: f64,
+    threshold: f64,
+}
+
+impl Learner {
+    /// Step S0: set up σ0, γ0, θ = 0.
+    ///
+    /// # Errors
+    /// γ0 not finite and positive, fewer than 3 neurons, a bad initial order, bad ε.
+    pub fn new(config: LearnerConfig) -> Result<Self, WlcError> {
+        let n = config.gamma0.len();
+        let couplings = Couplings::learner(config.gamma0.clone())?;
+        let wiring = match &config.initial_order {
+            None => Rewiring::ascending(n),
+            Some(order) => {
+                let one_based: Vec<i64> = order.iter().map(|&j| j as i64 + 1).collect();
+                if order.len() != n {
+                    return Err(WlcError::LengthMismatch {
+                        what: "the learner's initial order",
+                        got: order.len(),
+                        n,
+                    });
+                }
+                Pathway::from_order(&one_based)?;
+                Rewiring::from_cycle(order)
+            }
+        };
+        let pathway = Pathway::from_successors(wiring.sigma().to_vec())?;
+        let net = Network::new(pathway, couplings, config.epsilon)?;
+        let own = if config.own_network {
+            let first = config.initial_order.as_ref().map_or(0, |o| o[0]);
+            Some(Solver::new(
+                net,
+                0.0,
+                &wlc::initial_state(n, first, config.epsilon),
+                Tolerances::default(),
+            )?)
+        } else {
+            None
+        };
+        Ok(Self {
+            timing: TimingRule::new(config.gamma0.clone(), config.epsilon),
+            regression: EdgeRegression::new(n),
+            onsets: OnsetDetector::new(config.switch_margin),
+            phase: Phase::Warmup,
+            wiring,
+            confirmed: vec![false; n],
+            events: Vec::new(),
+            own,
+            interval_start: 0.0,
+            kappa: None,
+            last_fits: None,
+            iterations: None,
+            delta_p: vec![0.0; n],
+            tuning_periods: 0,
+            noise: NoiseFloor::default(),
+            noise_sd: 0.0,
+            threshold: config.criterion.threshold,
+            config,
+        })
+    }
+
+    /// Number of neurons.
+    pub fn len(&self) -> usize {
+        self.config.gamma0.len()
+    }
+
+    /// Always false (n ≥ 3).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The phase.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The current wiring σ (0-based successors).
+    pub fn sigma(&self) -> &[usize] {
+        self.wiring.sigma()
+    }
+
+    /// The pathway matrix W_y (paper eq. 2) of the current wiring.
+    pub fn pathway_matrix(&self) -> Vec<Vec<f64>> {
+        let n = self.len();
+        let mut w = vec![vec![0.0; n]; n];
+        for (j, &s) in self.sigma().iter().enumerate() {
+            w[s][j] = 1.0;
+        }
+        w
+    }
+
+    /// The current couplings γ.
+    pub fn gamma(&self) -> &[f64] {
+        self.timing.gamma()
+    }
+
+    /// The convergence exponent κ = min_j ⟨p_j⟩ (paper eq. 13) of the last full interval.
+    pub fn kappa(&self) -> Option<f64> {
+        self.kappa
+    }
+
+    /// The period estimated from the observations (model units).
+    pub fn period(&self) -> Option<f64> {
+        self.onsets.period()
+    }
+
+    /// The fits (e_j, α̂_j, ⟨p_j⟩) of the last full interval.
+    pub fn last_fits(&self) -> Option<&[EdgeFit]> {
+        self.last_fits.as_deref()
+    }
+
+    /// The observation noise (standard deviation) estimated over the last interval.
+    pub fn noise_sd(&self) -> f64 {
+        self.noise_sd
+    }
+
+    /// The edge threshold used at the end of the last interval.
+    pub fn threshold(&self) -> f64 {
+        self.threshold
+    }
+
+    /// S1 iterations needed to find the teacher's wiring, once found.
+    pub fn iterations(&self) -> Option<usize> {
+        self.iterations
+    }
+
+    /// The event log: one report per finished interval.
+    pub fn events(&self) -> &[IterationReport] {
+        &self.events
+    }
+
+    /// The learner's own activity y(t) at the last observation, when it runs its network.
+    pub fn own_activity(&self) -> Option<Vec<f64>> {
+        self.own.as_ref().map(|s| s.x())
+    }
+
+    /// Feed one observation `x` of the teacher at time `t` (model units, increasing). Returns
+    /// the report of an interval that ended with this sample.
+    ///
+    /// # Errors
+    /// A non-finite observation, or a failure of the learner's own network.
+    pub fn observe(&mut self, t: f64, x: &[f64]) -> Result<Option<IterationReport>, WlcError> {
+        if x.len() != self.len() {
+            return Err(WlcError::LengthMismatch {
+                what: "an observation",
+                got: x.len(),
+                n: self.len(),
+            });
+        }
+        if let Some((index, &value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(WlcError::CouplingOutOfRange {
+                what: "observation x",
+                index,
+                value,
+                allowed: "a finite activity",
+            });
+        }
+        let h = self.timing.last_t().map_or(0.0, |t0| t - t0);
+        self.noise.observe(x);
+        self.timing
+            .observe_into(self.wiring.sigma(), t, x, &mut self.delta_p);
+        if self.phase != Phase::Warmup {
+            self.regression.add(h, self.timing.gamma(), &self.delta_p);
+        }
+        let mut report = None;
+        if let Some(onset) = self.onsets.observe(t, x)
+            && onset.is_reference
+        {
+            report = self.end_interval(t);
+        }
+        if let Some(own) = &mut self.own {
+            own.system_mut().set_couplings(self.timing.gamma());
+            own.advance_to(t)?;
+        }
+        Ok(report)
+    }
+
+    fn end_interval(&mut self, t: f64) -> Option<IterationReport> {
+        let gamma = self.timing.gamma().to_vec();
+        if self.phase == Phase::Warmup {
+            self.noise.clear();
+            self.phase = Phase::Rewiring { iteration: 1 };
+            self.interval_start = t;
+            self.regression.start(&gamma);
+            return None;
+        }
+        let fits = self.regression.finish();
+        // The noise floor of this interval sets the decision level (see `EdgeCriterion`).
+        self.noise_sd = self.noise.estimate();
+        self.noise.clear();
+        self.threshold = self
+            .config
+            .criterion
+            .threshold_for(self.len(), self.noise_sd);
+        self.kappa = fits.iter().map(|f| f.mean_p).reduce(f64::min);
+        let sigma = self.wiring.sigma().to_vec();
+        let (mut newly_found, mut confirmed_before, mut wrong) = (vec![], vec![], vec![]);
+        let mut omega = Vec::new();
+        for (j, fit) in fits.iter().enumerate() {
+            let edge = (j, sigma[j]);
+            if fit.residual <= self.threshold {
+                if self.confirmed[j] {
+                    confirmed_before.push(edge);
+                } else {
+                    newly_found.push(edge);
+                    self.confirmed[j] = true;
+                }
+            } else {
+                wrong.push(edge);
+                omega.push(j);
+                self.confirmed[j] = false;
+            }
+        }
+        let iteration = match self.phase {
+            Phase::Rewiring { iteration } => iteration,
+            _ => self.iterations.unwrap_or(0) + self.tuning_periods,
+        };
+        let report = IterationReport {
+            iteration,
+            phase: self.phase,
+            t_start: self.interval_start,
+            t_end: t,
+            sigma,
+            fits: fits.clone(),
+            newly_found,
+            confirmed_before,
+            wrong,
+        };
+        self.phase = if omega.is_empty() {
+            if let Phase::Rewiring { iteration } = self.phase {
+                self.iterations = Some(iteration);
+            }
+            self.tuning_periods += 1;
+            let converged = fits
+                .iter()
+                .zip(&gamma)
+                .all(|(f, g)| (g - f.intercept).abs() < self.config.converged_tol);
+            if converged {
+                Phase::Converged
+            } else {
+                Phase::Tuning
+            }
+        } else {
+            // Wrong edges (also any that stopped fitting during S2): shift and test again.
+            self.wiring.shift(&omega);
+            self.iterations = None;
+            if let Some(own) = &mut self.own
+                && let Ok(p) = Pathway::from_successors(self.wiring.sigma().to_vec())
+            {
+                // A permutation with a fixed point cannot drive y; keep the old wiring then.
+                let _ = own.system_mut().set_pathway(p);
+            }
+            Phase::Rewiring {
+                iteration: iteration + 1,
+            }
+        };
+        self.last_fits = Some(fits);
+        self.events.push(report.clone());
+        self.interval_start = t;
+        self.regression.start(&gamma);
+        Some(report)
+    }
+}

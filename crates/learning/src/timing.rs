@@ -1,0 +1,119 @@
+//! The timing rule of paper eq. 10–11 (Theorem 1), integrated from observed samples.
+//!
+//! For the learner's edge `j → i = σ(j)` the rule `γ = γ0 + W_yᵀ(θ − (x − x0))`,
+//! `θ' = x ⊙ (1 − ρ_γ x) + ε` reads, component by component,
+//!
+//! `γ_j' = G_i(x) − p_j γ_j − x_i'`, with `G_i = x_i (1 − 2Σx + x_i + 2x_j) + ε` and
+//! `p_j = x_i x_j` (eq. 12),
+//!
+//! a linear equation in γ_j driven only by the observed teacher state x. Between two samples
+//! it is integrated with an exponential trapezoidal rule: `P = ∫p` and `∫G` by the trapezoid,
+//! `Δx_i` exactly, and `γ_b = γ_a e^{−ΔP} + (∫G − Δx_i) φ(ΔP)` with `φ(z) = (1 − e^{−z})/z`.
+//! On a true edge the drive is `α_j p_j + x_i'`, so α_j stays an exact fixed point and the
+//! only error is the trapezoid's on `∫x_i'` against the exact `Δx_i`: by Euler–Maclaurin a
+//! bounded `O(h²)` term that does not accumulate over periods. The learner never reads α nor
+//! its own network's state.
+
+/// The quadratic term `p_j = x_{σ(j)} x_j` of paper eq. 12 for every learner edge.
+pub fn p_terms(sigma: &[usize], x: &[f64], out: &mut [f64]) {
+    for (j, o) in out.iter_mut().enumerate() {
+        *o = x[sigma[j]] * x[j];
+    }
+}
+
+/// The observable drive `G_{σ(j)}(x)` for every learner edge (see the module docs).
+pub fn drive_terms(sigma: &[usize], x: &[f64], epsilon: f64, out: &mut [f64]) {
+    let sum: f64 = x.iter().sum();
+    for (j, o) in out.iter_mut().enumerate() {
+        let i = sigma[j];
+        *o = x[i] * (1.0 - 2.0 * sum + x[i] + 2.0 * x[j]) + epsilon;
+    }
+}
+
+/// `(1 − e^{−z}) / z`, accurate for small z.
+pub fn phi(z: f64) -> f64 {
+    if z.abs() < 1e-8 {
+        1.0 - 0.5 * z
+    } else {
+        -(-z).exp_m1() / z
+    }
+}
+
+/// The state of the timing rule: γ and the per-edge sample values of the last observation.
+///
+/// ```
+/// use learning::TimingRule;
+/// // A true edge (σ = teacher's pathway) keeps γ = α fixed: feed a made-up but consistent x.
+/// let mut rule = TimingRule::new(vec![0.3, 0.3, 0.3], 1e-4);
+/// let sigma = [1, 2, 0];
+/// rule.observe(&sigma, 0.0, &[0.9, 0.1, 0.01]);
+/// rule.observe(&sigma, 0.1, &[0.85, 0.14, 0.01]);
+/// assert!(rule.gamma().iter().all(|g| g.is_finite()));
+/// ```
+#[derive(Debug, Clone)]
+pub struct TimingRule {
+    gamma: Vec<f64>,
+    epsilon: f64,
+    last: Option<(f64, Vec<f64>)>,
+    p: [Vec<f64>; 2],
+    g: [Vec<f64>; 2],
+}
+
+impl TimingRule {
+    /// Start from γ0 (any finite values; the user's γ0 is checked positive upstream).
+    pub fn new(gamma0: Vec<f64>, epsilon: f64) -> Self {
+        let n = gamma0.len();
+        let z = || [vec![0.0; n], vec![0.0; n]];
+        Self {
+            gamma: gamma0,
+            epsilon,
+            last: None,
+            p: z(),
+            g: z(),
+        }
+    }
+
+    /// The current γ (per neuron: the coupling of neuron j's outgoing edge).
+    pub fn gamma(&self) -> &[f64] {
+        &self.gamma
+    }
+
+    /// Time of the last observation.
+    pub fn last_t(&self) -> Option<f64> {
+        self.last.as_ref().map(|s| s.0)
+    }
+
+    /// Feed the observation `x` at time `t` (model units) under the learner's current wiring
+    /// `sigma` (0-based successors). Writes `ΔP_j = ∫p_j` over the step (zeros on the first
+    /// call) into `delta_p`.
+    pub fn observe_into(&mut self, sigma: &[usize], t: f64, x: &[f64], delta_p: &mut [f64]) {
+        let Some((t_last, x_last)) = &mut self.last else {
+            delta_p.iter_mut().for_each(|d| *d = 0.0);
+            self.last = Some((t, x.to_vec()));
+            return;
+        };
+        let h = t - *t_last;
+        // Both ends under the current σ (it may have changed since the last sample).
+        let [pa, pb] = &mut self.p;
+        let [ga, gb] = &mut self.g;
+        p_terms(sigma, x_last, pa);
+        p_terms(sigma, x, pb);
+        drive_terms(sigma, x_last, self.epsilon, ga);
+        drive_terms(sigma, x, self.epsilon, gb);
+        for j in 0..self.gamma.len() {
+            let i = sigma[j];
+            let dp = 0.5 * h * (pa[j] + pb[j]);
+            let da = 0.5 * h * (ga[j] + gb[j]) - (x[i] - x_last[i]);
+            self.gamma[j] = self.gamma[j] * (-dp).exp() + da * phi(dp);
+            delta_p[j] = dp;
+        }
+        *t_last = t;
+        x_last.copy_from_slice(x);
+    }
+
+    /// [`TimingRule::observe_into`] discarding `ΔP`.
+    pub fn observe(&mut self, sigma: &[usize], t: f64, x: &[f64]) {
+        let mut dp = vec![0.0; self.gamma.len()];
+        self.observe_into(sigma, t, x, &mut dp);
+    }
+}
