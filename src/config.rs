@@ -437,7 +437,7 @@ fn validate_learner(src: &Source, raw: &Spanned<RawLearner>, n: usize) -> Result
         None => 0.0,
         Some(s) => {
             let v = *s.get_ref();
-            if !(v >= 0.0 && v < 1.0) {
+            if !(0.0..1.0).contains(&v) {
                 return src.error(
                     s.span(),
                     "learner.noise",

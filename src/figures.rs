@@ -161,7 +161,7 @@ pub fn graph_svg(n: usize, reports: &[learning::IterationReport]) -> String {
     let (pw, ph) = (280.0, 310.0);
     let (w, h) = (pw * cols as f64, ph * rows as f64);
     let mut svg = format!(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/><defs><marker id="ar" viewBox="0 0 10 10" refX="10" refY="5" markerWidth="7" markerHeight="7" orient="auto"><path d="M0,0L10,5L0,10z" fill="context-stroke"/></marker></defs>"#
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/><defs><marker id="ar" viewBox="0 0 10 10" refX="10" refY="5" markerUnits="userSpaceOnUse" markerWidth="11" markerHeight="11" orient="auto"><path d="M0,0L10,5L0,10z" fill="context-stroke"/></marker></defs>"#
     );
     for (k, r) in rewiring.iter().enumerate() {
         let (ox, oy) = (pw * (k % cols) as f64, ph * (k / cols) as f64);
@@ -212,17 +212,64 @@ pub fn graph_svg(n: usize, reports: &[learning::IterationReport]) -> String {
                 j + 1
             );
         }
-        let order = crate::metrics::order_from(&r.sigma, 0);
-        let text: Vec<String> = order.iter().map(|j| j.to_string()).collect();
-        let _ = write!(
-            svg,
-            r#"<text x="{cx:.1}" y="{:.1}" font-size="10" text-anchor="middle">σ: {} · found {}, wrong {}</text>"#,
-            oy + ph - 22.0,
-            text.join("→"),
+        let cycles = cycles_text(&r.sigma);
+        let summary = format!(
+            "found {}, wrong {}",
             r.newly_found.len() + r.confirmed_before.len(),
             r.wrong.len()
         );
+        for (line, text) in std::iter::once(summary)
+            .chain(wrap(&cycles, 46))
+            .enumerate()
+        {
+            let _ = write!(
+                svg,
+                r#"<text x="{cx:.1}" y="{:.1}" font-size="10" text-anchor="middle">{}</text>"#,
+                oy + ph - 40.0 + 12.0 * line as f64,
+                crate::plot::escape(&text)
+            );
+        }
     }
     svg.push_str("</svg>\n");
     svg
+}
+
+/// The learner's wiring as its cycles, e.g. "σ: (1 2 4)(3 5)".
+fn cycles_text(sigma: &[usize]) -> String {
+    let n = sigma.len();
+    let mut seen = vec![false; n];
+    let mut out = String::from("σ: ");
+    for s in 0..n {
+        if seen[s] {
+            continue;
+        }
+        let mut j = s;
+        let mut cycle = Vec::new();
+        while !seen[j] {
+            seen[j] = true;
+            cycle.push((j + 1).to_string());
+            j = sigma[j];
+        }
+        out.push('(');
+        out.push_str(&cycle.join(" "));
+        out.push(')');
+    }
+    out
+}
+
+/// Break text at spaces into lines of at most `width` characters.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split(' ') {
+        let last = lines.last_mut().expect("one line at least");
+        if !last.is_empty() && last.chars().count() + word.chars().count() + 1 > width {
+            lines.push(word.to_string());
+        } else {
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(word);
+        }
+    }
+    lines
 }
