@@ -79,6 +79,38 @@ pub enum Command {
         #[arg(long = "time-scale", allow_hyphen_values = true)]
         time_scale: Option<f64>,
     },
+    /// Learn many random teachers in parallel: iterations (Theorem 3) and timing (Theorem 1).
+    ///
+    /// Example: mimic sweep --n 3,6,13 --count 200 --seed 1 --out sweep.csv
+    Sweep {
+        /// Network sizes, comma-separated.
+        #[arg(long, default_value = "3,4,5,6,8,10,13")]
+        n: String,
+        /// Teachers per size.
+        #[arg(long, default_value_t = 200)]
+        count: usize,
+        /// Base seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Smallest α drawn.
+        #[arg(long = "alpha-min", default_value_t = 0.1, allow_hyphen_values = true)]
+        alpha_min: f64,
+        /// Largest α drawn.
+        #[arg(long = "alpha-max", default_value_t = 0.9, allow_hyphen_values = true)]
+        alpha_max: f64,
+        /// ε.
+        #[arg(long, default_value_t = crate::config::DEFAULT_EPSILON, allow_hyphen_values = true)]
+        epsilon: f64,
+        /// Observation step in model time units.
+        #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
+        dt: f64,
+        /// CSV file of one row per teacher.
+        #[arg(long, default_value = "sweep.csv")]
+        out: PathBuf,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
 }
 
 fn parse_list<T: std::str::FromStr>(flag: &'static str, text: &str) -> Result<Vec<T>> {
@@ -235,6 +267,46 @@ pub fn calibrate_json(
     }))
 }
 
+#[allow(clippy::too_many_arguments)]
+fn sweep_command(
+    n: &str,
+    count: usize,
+    seed: u64,
+    alpha_range: (f64, f64),
+    epsilon: f64,
+    dt: f64,
+    out: &std::path::Path,
+    quiet: bool,
+) -> Result<()> {
+    check_epsilon(epsilon)?;
+    let sizes: Vec<usize> = parse_list("--n", n)?;
+    let opts = crate::sweep::SweepOptions {
+        sizes: sizes.clone(),
+        count,
+        seed,
+        alpha_range,
+        epsilon,
+        dt,
+        progress: !quiet,
+    };
+    let rows = crate::sweep::sweep(&opts)?;
+    let parent = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    let name = out.file_name().map_or_else(
+        || "sweep.csv".to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    );
+    crate::output::OutputDir::create(parent)?
+        .write(&name, crate::sweep::rows_csv(&rows).as_bytes())?;
+    print!("{}", crate::sweep::table(&rows, &sizes));
+    if !quiet {
+        println!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
 /// Run the CLI; returns the process exit status.
 pub fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
@@ -263,6 +335,26 @@ pub fn main() -> std::process::ExitCode {
             time_scale,
         } => calibrate_json(&order, &durations, epsilon, time_scale)
             .map(|v| println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())),
+        Command::Sweep {
+            n,
+            count,
+            seed,
+            alpha_min,
+            alpha_max,
+            epsilon,
+            dt,
+            out,
+            quiet,
+        } => sweep_command(
+            &n,
+            count,
+            seed,
+            (alpha_min, alpha_max),
+            epsilon,
+            dt,
+            &out,
+            quiet,
+        ),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

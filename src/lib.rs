@@ -29,6 +29,7 @@ pub mod output;
 pub mod pair;
 pub mod plot;
 pub mod session;
+pub mod sweep;
 pub mod teacher;
 
 pub use wlc;
