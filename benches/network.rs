@@ -1,1 +1,74 @@
-fn main() {}
+//! Right-hand side and one-period integration, structured (O(n)) vs dense (faer), for
+//! n = 6, 13, 100, 1000. `cargo bench --bench network`.
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use wlc::{
+    Couplings, DenseNetwork, LogSystem, MeasureOptions, Network, Pathway, Solver, Tolerances,
+    initial_state, measure_durations,
+};
+
+fn network(n: usize) -> Network {
+    let alpha = (0..n)
+        .map(|j| 0.2 + 0.6 * j as f64 / (n - 1) as f64)
+        .collect();
+    Network::new(
+        Pathway::ascending(n).unwrap(),
+        Couplings::teacher(alpha).unwrap(),
+        1e-5,
+    )
+    .unwrap()
+}
+
+fn rhs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("rhs_log");
+    for n in [6, 13, 100, 1000] {
+        let net = network(n);
+        let dense = DenseNetwork::new(net.coupling_matrix(), 1e-5).unwrap();
+        let u: Vec<f64> = (0..n).map(|j| -(((j * 7) % 11) as f64)).collect();
+        let (mut x, mut du) = (vec![0.0; n], vec![0.0; n]);
+        g.bench_with_input(BenchmarkId::new("structured", n), &n, |b, _| {
+            b.iter(|| net.rhs_log(black_box(&u), &mut x, &mut du))
+        });
+        g.bench_with_input(BenchmarkId::new("dense", n), &n, |b, _| {
+            b.iter(|| dense.rhs_log(black_box(&u), &mut x, &mut du))
+        });
+    }
+    g.finish();
+}
+
+fn one_period(c: &mut Criterion) {
+    let mut g = c.benchmark_group("one_period");
+    g.sample_size(10);
+    for n in [6, 13, 100, 1000] {
+        let net = network(n);
+        let period = measure_durations(&net, &MeasureOptions::default())
+            .unwrap()
+            .period;
+        let x0 = initial_state(n, 0, 1e-5);
+        g.bench_with_input(BenchmarkId::new("structured", n), &n, |b, _| {
+            b.iter(|| {
+                let mut s = Solver::new(net.clone(), 0.0, &x0, Tolerances::default()).unwrap();
+                s.advance_to(period).unwrap();
+                black_box(s.u()[0])
+            })
+        });
+        // Dense n = 1000 costs a 10⁶-entry product per stage, ~35× the structured right-hand
+        // side: one period would take minutes, so the dense path is timed at n ≤ 100 only.
+        if n <= 100 {
+            let dense = DenseNetwork::new(net.coupling_matrix(), 1e-5).unwrap();
+            g.bench_with_input(BenchmarkId::new("dense", n), &n, |b, _| {
+                b.iter(|| {
+                    let mut s =
+                        Solver::new(dense.clone(), 0.0, &x0, Tolerances::default()).unwrap();
+                    s.advance_to(period).unwrap();
+                    black_box(s.u()[0])
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, rhs, one_period);
+criterion_main!(benches);

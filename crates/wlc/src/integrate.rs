@@ -253,14 +253,53 @@ impl<S: LogSystem> Solver<S> {
         self.stats.rhs_calls += 1;
     }
 
-    fn stage_input(&mut self, h: f64, coeffs: &[(usize, f64)]) {
-        let n = self.u.len();
-        for i in 0..n {
-            let mut acc = 0.0;
-            for &(s, a) in coeffs {
-                acc += a * self.k[s][i];
+    /// `scratch_u = u + h Σ_s a_s k_s` for the stages `0..a.len()`, written out per stage
+    /// count so that each is one straight, vectorisable loop.
+    fn stage_input(&mut self, h: f64, a: &[f64]) {
+        let (u, k, out) = (&self.u, &self.k, &mut self.scratch_u);
+        match *a {
+            [a0] => {
+                for i in 0..u.len() {
+                    out[i] = u[i] + h * (a0 * k[0][i]);
+                }
             }
-            self.scratch_u[i] = self.u[i] + h * acc;
+            [a0, a1] => {
+                for i in 0..u.len() {
+                    out[i] = u[i] + h * (a0 * k[0][i] + a1 * k[1][i]);
+                }
+            }
+            [a0, a1, a2] => {
+                for i in 0..u.len() {
+                    out[i] = u[i] + h * (a0 * k[0][i] + a1 * k[1][i] + a2 * k[2][i]);
+                }
+            }
+            [a0, a1, a2, a3] => {
+                for i in 0..u.len() {
+                    out[i] = u[i] + h * (a0 * k[0][i] + a1 * k[1][i] + a2 * k[2][i] + a3 * k[3][i]);
+                }
+            }
+            [a0, a1, a2, a3, a4] => {
+                for i in 0..u.len() {
+                    out[i] = u[i]
+                        + h * (a0 * k[0][i]
+                            + a1 * k[1][i]
+                            + a2 * k[2][i]
+                            + a3 * k[3][i]
+                            + a4 * k[4][i]);
+                }
+            }
+            [a0, a1, a2, a3, a4, a5] => {
+                for i in 0..u.len() {
+                    out[i] = u[i]
+                        + h * (a0 * k[0][i]
+                            + a1 * k[1][i]
+                            + a2 * k[2][i]
+                            + a3 * k[3][i]
+                            + a4 * k[4][i]
+                            + a5 * k[5][i]);
+                }
+            }
+            _ => unreachable!("Dormand–Prince has at most six earlier stages"),
         }
     }
 
@@ -290,17 +329,17 @@ impl<S: LogSystem> Solver<S> {
             if h < 1e-14 * self.t.abs().max(1.0) {
                 return Err(WlcError::StepSizeUnderflow { t: self.t, h });
             }
-            self.stage_input(h, &[(0, A21)]);
+            self.stage_input(h, &[A21]);
             self.eval(1);
-            self.stage_input(h, &[(0, A31), (1, A32)]);
+            self.stage_input(h, &[A31, A32]);
             self.eval(2);
-            self.stage_input(h, &[(0, A41), (1, A42), (2, A43)]);
+            self.stage_input(h, &[A41, A42, A43]);
             self.eval(3);
-            self.stage_input(h, &[(0, A51), (1, A52), (2, A53), (3, A54)]);
+            self.stage_input(h, &[A51, A52, A53, A54]);
             self.eval(4);
-            self.stage_input(h, &[(0, A61), (1, A62), (2, A63), (3, A64), (4, A65)]);
+            self.stage_input(h, &[A61, A62, A63, A64, A65]);
             self.eval(5);
-            self.stage_input(h, &[(0, A71), (2, A73), (3, A74), (4, A75), (5, A76)]);
+            self.stage_input(h, &[A71, 0.0, A73, A74, A75, A76]);
             self.u_new.copy_from_slice(&self.scratch_u);
             self.eval(6);
             let mut err = 0.0;

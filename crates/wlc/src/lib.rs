@@ -32,6 +32,7 @@
 pub mod calibrate;
 pub mod durations;
 pub mod error;
+pub mod fastexp;
 pub mod integrate;
 pub mod motifs;
 pub mod network;

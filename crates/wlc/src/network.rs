@@ -122,6 +122,9 @@ pub struct Network {
     pathway: Pathway,
     couplings: Vec<f64>,
     epsilon: f64,
+    // `2 − α_{p(i)}` in neuron order, kept in step with `couplings`: one gather less per
+    // neuron in the hot loop.
+    weight_of_predecessor: Vec<f64>,
 }
 
 impl Network {
@@ -138,11 +141,14 @@ impl Network {
             });
         }
         check_epsilon(epsilon)?;
-        Ok(Self {
+        let mut net = Self {
+            weight_of_predecessor: vec![0.0; pathway.len()],
             pathway,
             couplings: couplings.0,
             epsilon,
-        })
+        };
+        net.refresh_weights();
+        Ok(net)
     }
 
     /// Number of neurons.
@@ -175,6 +181,13 @@ impl Network {
     pub fn set_couplings(&mut self, gamma: &[f64]) {
         debug_assert!(gamma.iter().all(|g| g.is_finite()));
         self.couplings.copy_from_slice(gamma);
+        self.refresh_weights();
+    }
+
+    fn refresh_weights(&mut self) {
+        for (i, w) in self.weight_of_predecessor.iter_mut().enumerate() {
+            *w = 2.0 - self.couplings[self.pathway.predecessor(i)];
+        }
     }
 
     /// Replace the pathway (rewiring), keeping the couplings.
@@ -190,15 +203,21 @@ impl Network {
             });
         }
         self.pathway = pathway;
+        self.refresh_weights();
         Ok(())
     }
 
     /// `(ρ x)_i` for all i, O(n).
     pub fn coupled_input(&self, x: &[f64], out: &mut [f64]) {
-        let sum: f64 = x.iter().sum();
-        for (i, o) in out.iter_mut().enumerate() {
-            let p = self.pathway.predecessor(i);
-            *o = 2.0 * sum - x[i] - (2.0 - self.couplings[p]) * x[p];
+        let sum2 = 2.0 * x.iter().sum::<f64>();
+        let pred = self.pathway.predecessors();
+        for (((o, &xi), &p), &w) in out
+            .iter_mut()
+            .zip(x)
+            .zip(pred)
+            .zip(&self.weight_of_predecessor)
+        {
+            *o = sum2 - xi - w * x[p];
         }
     }
 
@@ -243,7 +262,7 @@ impl LogSystem for Network {
 
     fn rhs_log(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
         for (xi, &ui) in x.iter_mut().zip(u) {
-            *xi = ui.exp();
+            *xi = crate::fastexp::exp(ui);
         }
         self.coupled_input(x, du);
         for (d, &xi) in du.iter_mut().zip(x.iter()) {

@@ -1,0 +1,80 @@
+//! The mimic side of `benches/scipy_baseline.py`: integrate the cycle 1→…→n for a number of
+//! periods from a point on its limit cycle and print, as JSON, the start state, the onset
+//! times of motif 1 and the wall time of the integration alone.
+//!
+//! `cargo run --release --example integrate_periods -- N PERIODS EPSILON RTOL`
+
+use std::time::Instant;
+use wlc::{
+    Couplings, MeasureOptions, Network, Pathway, Solver, Switch, SwitchTracker, Tolerances,
+    initial_state, measure_durations,
+};
+
+/// The α of the comparison: spread evenly over [0.2, 0.8] along the neurons.
+fn alpha(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|j| 0.2 + 0.6 * j as f64 / (n - 1) as f64)
+        .collect()
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let n: usize = args.first().map_or(Ok(13), |s| s.parse())?;
+    let periods: usize = args.get(1).map_or(Ok(100), |s| s.parse())?;
+    let epsilon: f64 = args.get(2).map_or(Ok(1e-5), |s| s.parse())?;
+    let rtol: f64 = args.get(3).map_or(Ok(1e-8), |s| s.parse())?;
+    let net = Network::new(
+        Pathway::ascending(n)?,
+        Couplings::teacher(alpha(n))?,
+        epsilon,
+    )?;
+    let period = measure_durations(&net, &MeasureOptions::default())?.period;
+    // A point on the limit cycle: the state at the 3rd onset of motif 1 from the default start.
+    let mut solver = Solver::new(
+        net.clone(),
+        0.0,
+        &initial_state(n, 0, epsilon),
+        Tolerances::default(),
+    )?;
+    let mut tracker = SwitchTracker::new(&solver.x());
+    let mut switches: Vec<Switch> = Vec::new();
+    while switches.iter().filter(|s| s.to == 0).count() < 3 {
+        solver.step()?;
+        tracker.scan(&solver, &mut switches);
+    }
+    let t_on = switches
+        .iter()
+        .filter(|s| s.to == 0)
+        .nth(2)
+        .map_or(0.0, |s| s.t);
+    let mut x0 = vec![0.0; n];
+    solver.dense_x(t_on, &mut x0);
+    // The timed run: the same tolerance on ln x as SciPy's rtol on x, no step cap beyond what
+    // switch location needs.
+    let tol = Tolerances {
+        atol: rtol,
+        rtol,
+        max_step: 2.0,
+    };
+    let start = Instant::now();
+    let mut solver = Solver::new(net, 0.0, &x0, tol)?;
+    let mut tracker = SwitchTracker::new(&x0);
+    let mut switches: Vec<Switch> = Vec::new();
+    let t_end = periods as f64 * period + 0.5 * period;
+    while solver.t() < t_end {
+        solver.step_towards(t_end)?;
+        tracker.scan(&solver, &mut switches);
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let onsets: Vec<f64> = switches.iter().filter(|s| s.to == 0).map(|s| s.t).collect();
+    let stats = solver.stats();
+    println!(
+        "{{\"n\": {n}, \"epsilon\": {epsilon}, \"period\": {period}, \"alpha\": {:?}, \"x0\": {:?}, \"onsets\": {:?}, \"wall_s\": {wall}, \"steps\": {}, \"rhs_calls\": {}}}",
+        alpha(n),
+        x0,
+        onsets,
+        stats.accepted,
+        stats.rhs_calls
+    );
+    Ok(())
+}

@@ -1,0 +1,346 @@
+//! End-to-end tests of the `mimic` binary: shipped configs, JSON verbs, bad input, exit codes.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn mimic(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mimic"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the mimic binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mimic-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn fig2_run_writes_summary_csv_and_svg() {
+    let out = temp_dir("fig2");
+    let o = mimic(&[
+        "run",
+        "configs/fig2-six-neurons.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["teacher"]["order"], serde_json::json!([1, 2, 3, 4, 5, 6]));
+    let d: Vec<f64> = serde_json::from_value(s["teacher"]["durations_s"].clone()).unwrap();
+    let period = s["teacher"]["period_s"].as_f64().unwrap();
+    assert!((d.iter().sum::<f64>() - period).abs() < 1e-9 * period);
+    // Durations grow with α: α = (0.6, 0.5, 0.7, 0.1, 0.8, 0.3) ranks T4 < T6 < T2 < T1 < T3 < T5.
+    assert!(d[3] < d[5] && d[5] < d[1] && d[1] < d[0] && d[0] < d[2] && d[2] < d[4]);
+    let x = s["network"]["x_range"].as_array().unwrap();
+    assert!(x[0].as_f64().unwrap() > 0.0 && x[1].as_f64().unwrap() <= 1.0 + 1e-4);
+    let csv = std::fs::read_to_string(out.join("activity.csv")).unwrap();
+    assert!(csv.starts_with("t,x1,x2,x3,x4,x5,x6\n"));
+    let svg = std::fs::read_to_string(out.join("activity.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.matches("<path").count() == 6);
+}
+
+#[test]
+fn paper_three_neuron_pair_learns_and_reports_timing() {
+    let out = temp_dir("p3");
+    let o = mimic(&[
+        "run",
+        "configs/paper-3-neurons.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["learner"]["order"], serde_json::json!([1, 3, 2]));
+    assert_eq!(s["rewiring"]["converged"], true);
+    let t = &s["timing"];
+    // Paper sec. IV.A: κ = 0.0134, all γ_j in (0, 1) at ≈ 1.5 T.
+    assert!((t["kappa"].as_f64().unwrap() - 0.0134).abs() < 5e-4);
+    let unit = t["periods_to_gamma_in_unit_interval"].as_f64().unwrap();
+    assert!((1.3..1.8).contains(&unit), "{unit}");
+    assert!(t["max_gamma_error"].as_f64().unwrap() < 1e-3);
+    assert!(t["periods_to_1e-3"].as_f64().is_some());
+    for f in [
+        "gamma.csv",
+        "learner_activity.csv",
+        "learning.svg",
+        "graph.svg",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn paper_thirteen_neuron_pair_takes_five_iterations() {
+    let out = temp_dir("p13");
+    let o = mimic(&[
+        "run",
+        "configs/paper-13-neurons.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--periods",
+        "7",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["rewiring"]["iterations"], 5);
+    assert_eq!(s["rewiring"]["edges_found"][0], serde_json::json!([[7, 8]]));
+    assert_eq!(
+        s["rewiring"]["edges_found"][1],
+        serde_json::json!([[3, 5], [10, 12]])
+    );
+}
+
+#[test]
+fn same_config_gives_byte_identical_outputs() {
+    let (a, b) = (temp_dir("same-a"), temp_dir("same-b"));
+    for d in [&a, &b] {
+        let o = mimic(&[
+            "run",
+            "configs/paper-3-neurons.toml",
+            "--out",
+            d.to_str().unwrap(),
+            "--quiet",
+            "--periods",
+            "3",
+        ]);
+        assert!(
+            o.status.code() == Some(0) || o.status.code() == Some(1),
+            "{}",
+            stderr(&o)
+        );
+    }
+    for f in ["summary.json", "activity.csv", "gamma.csv", "learning.svg"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+}
+
+#[test]
+fn durations_and_calibrate_round_trip_the_paper_robot_durations() {
+    let o = mimic(&[
+        "calibrate",
+        "--order",
+        "1,3,6,4,2,5",
+        "--durations",
+        "7.0,7.1,4.1,4.1,9.4,11.0",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let c: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let alpha: Vec<String> = c["alpha"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.to_string())
+        .collect();
+    let scale = c["time_scale_s"].to_string();
+    let o = mimic(&[
+        "durations",
+        "--order",
+        "1,3,6,4,2,5",
+        "--alpha",
+        &alpha.join(","),
+        "--time-scale",
+        &scale,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let d: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let got: Vec<f64> = serde_json::from_value(d["durations"].clone()).unwrap();
+    for (g, want) in got.iter().zip([7.0, 7.1, 4.1, 4.1, 9.4, 11.0]) {
+        assert!(((g - want) / want).abs() < 1e-3, "{g} vs {want}");
+    }
+    assert!((d["period"].as_f64().unwrap() - 42.7).abs() < 0.0427);
+}
+
+#[test]
+fn bad_flags_exit_2_and_name_the_flag() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["durations", "--order", "1,2,3", "--alpha", "0.2,1.5,0.3"],
+            "--alpha: alpha[1] = 1.5 is out of range",
+        ),
+        (
+            &["durations", "--order", "1,2,2", "--alpha", "0.2,0.5,0.3"],
+            "--order: neuron 2 appears more than once",
+        ),
+        (
+            &["durations", "--order", "1,2,3", "--alpha", "0.2,0.5"],
+            "--alpha: has 2 entries",
+        ),
+        (
+            &["durations", "--order", "1,2,3", "--alpha", "0.2,x,0.3"],
+            "--alpha: entry 2 (\"x\") is not a number",
+        ),
+        (
+            &[
+                "durations",
+                "--order",
+                "1,2,3",
+                "--alpha",
+                "0.2,0.5,0.3",
+                "--epsilon",
+                "-1",
+            ],
+            "--epsilon: -1 is out of range",
+        ),
+        (
+            &["calibrate", "--order", "1,2,3", "--durations", "1,-2,3"],
+            "--durations: entry 2 = -2 is out of range",
+        ),
+        (
+            &[
+                "calibrate",
+                "--order",
+                "1,2,3",
+                "--durations",
+                "1,2,3",
+                "--time-scale",
+                "0",
+            ],
+            "--time-scale: 0 is out of range",
+        ),
+        (
+            &[
+                "calibrate",
+                "--order",
+                "1,2,3",
+                "--durations",
+                "1,2,3",
+                "--time-scale",
+                "100",
+            ],
+            "--durations: duration",
+        ),
+        (
+            &["run", "configs/does-not-exist.toml"],
+            "cannot read config configs/does-not-exist.toml",
+        ),
+    ];
+    for (args, want) in cases {
+        let o = mimic(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(want), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"));
+    }
+}
+
+#[test]
+fn bad_configs_exit_2_with_file_line_and_key() {
+    let dir = temp_dir("bad");
+    let cases = [
+        (
+            "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 1.3]\n",
+            "bad.toml:3:20: teacher.alpha[2]: 1.3 is out of range",
+        ),
+        (
+            "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[learner]\ngamma0 = [1.0, 0.0, 1.0]\n",
+            "bad.toml:5:16: learner.gamma0[1]: 0 is out of range",
+        ),
+        (
+            "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[learner]\ngamma0 = [1.0, nan, 1.0]\n",
+            "learner.gamma0[1]: NaN is out of range",
+        ),
+        (
+            "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[learner]\ngamma0 = [1.0, 1.0]\n",
+            "learner.gamma0: has 2 entries but the order has 3 motifs",
+        ),
+        (
+            "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[learner]\ninitial_order = [1, 2, 3, 4]\n",
+            "learner.initial_order: has 4 motifs but teacher.order has 3",
+        ),
+        (
+            "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[learner]\nsed = 3\n",
+            "unknown field `sed`",
+        ),
+        (
+            "[teacher]\norder = [1, 2, 3]\nalpha = \"fast\"\n",
+            "bad.toml:3:9:",
+        ),
+        (
+            "[teacher]\norder = [1, 5, 3]\nalpha = [0.2, 0.5, 0.3]\n",
+            "teacher.order: neuron 5 is out of range",
+        ),
+        (
+            "[teacher]\norder = [1, 2]\nalpha = [0.2, 0.5]\n",
+            "teacher.order: a network needs at least 3 neurons",
+        ),
+        (
+            "[network]\nepsilon = 0.7\n[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n",
+            "bad.toml:2:11: network.epsilon: 0.7 is out of range",
+        ),
+    ];
+    for (text, want) in cases {
+        let path = dir.join("bad.toml");
+        std::fs::write(&path, text).unwrap();
+        for verb in ["check", "run"] {
+            let o = Command::new(env!("CARGO_BIN_EXE_mimic"))
+                .args([verb, "bad.toml"])
+                .current_dir(&dir)
+                .output()
+                .unwrap();
+            assert_eq!(o.status.code(), Some(2), "{text}: {}", stderr(&o));
+            assert!(
+                stderr(&o).contains(want),
+                "{text}\nwant {want}\ngot {}",
+                stderr(&o)
+            );
+        }
+    }
+}
+
+#[test]
+fn help_texts_show_examples() {
+    for verb in ["run", "check", "durations", "calibrate", "sweep"] {
+        let o = mimic(&[verb, "--help"]);
+        assert!(o.status.success());
+        assert!(
+            String::from_utf8_lossy(&o.stdout).contains("Example: mimic"),
+            "{verb}"
+        );
+    }
+}
+
+#[test]
+fn sweep_small_meets_theorem_three() {
+    let dir = temp_dir("sweep");
+    let csv = dir.join("s.csv");
+    let o = mimic(&[
+        "sweep",
+        "--n",
+        "3,5",
+        "--count",
+        "12",
+        "--quiet",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 25);
+    let table = String::from_utf8_lossy(&o.stdout);
+    // Columns "> n−1 iterations" and "W_y ≠ W_x" are zero for both sizes.
+    for line in table
+        .lines()
+        .filter(|l| l.starts_with("| 3 ") || l.starts_with("| 5 "))
+    {
+        let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+        assert_eq!((cells[4], cells[5]), ("0", "0"), "{line}");
+    }
+}
