@@ -532,11 +532,11 @@ mod tests {
         assert!(err("[teacher]\norder = [1, 2, 3]\n").contains("give exactly one of alpha"));
         assert!(
             err("[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5, 0.5]\n[run]\nperiods = 0\n")
-                .starts_with("c.toml:6:11: run.periods: 0 is out of range")
+                .starts_with("c.toml:5:11: run.periods: 0 is out of range")
         );
         assert!(
             err("[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5, 0.5]\n[run]\nperiods = 2.5\n")
-                .starts_with("c.toml:6:11:")
+                .starts_with("c.toml:5:11:")
         );
     }
 

@@ -144,7 +144,7 @@ proptest! {
             prop_assert!(!r.has_fixed_point());
             prop_assert!(iterations < n, "more than n − 1 iterations");
         }
-        prop_assert!(iterations <= n - 1);
+        prop_assert!(iterations < n, "Theorem 3: at most n − 1 iterations");
     }
 
     /// Theorem 3 with the full numerical learner (small n): the wiring is found within n − 1
@@ -158,6 +158,6 @@ proptest! {
         let opts = WatchOptions { dt: 0.1, gamma_tol: 1e-2, ..Default::default() };
         let out = watch(&net, &initial_state(n, (seed % n as u64) as usize, 1e-4), cfg, period, &opts).unwrap();
         prop_assert!(out.wiring_correct);
-        prop_assert!(out.iterations.unwrap() <= n - 1);
+        prop_assert!(out.iterations.unwrap() < n, "Theorem 3: at most n − 1 iterations");
     }
 }

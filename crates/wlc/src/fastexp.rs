@@ -7,8 +7,8 @@
 //! below 5e-16 on the range the integrator uses (tested against `f64::exp`).
 
 const LOG2E: f64 = std::f64::consts::LOG2_E;
-const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
-const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+const LN2_HI: f64 = 0.693_147_180_369_123_8;
+const LN2_LO: f64 = 1.908_214_929_270_588e-10;
 // 1.5 · 2^52: adding and subtracting it rounds to the nearest integer in SSE2 arithmetic.
 const ROUND: f64 = 6_755_399_441_055_744.0;
 /// Inputs are clamped to this range: below, exp underflows far past any activity the network
