@@ -88,6 +88,11 @@ pub struct LearnerSummary {
     pub durations_s: Option<Vec<f64>>,
     /// Relative error of each learned duration against the teacher's.
     pub duration_errors: Option<Vec<f64>>,
+    /// The learner's own estimate of α: the intercepts δ1* of its last period's regressions
+    /// (paper App. B); averages out observation noise that the instantaneous γ carries.
+    pub alpha_estimate: Option<Vec<f64>>,
+    /// Restarts of the learner's own network when extreme γ made it too stiff to follow.
+    pub own_network_restarts: usize,
     /// The teacher's period as the learner estimated it from the observations, seconds.
     pub period_estimate_s: Option<f64>,
     /// Final phase: warmup, rewiring, tuning or converged.
@@ -355,6 +360,8 @@ fn learned_sections(
             gamma0: pair.gamma0.clone(),
             durations_s,
             duration_errors,
+            alpha_estimate: l.last_fits().map(|f| f.iter().map(|f| f.intercept).collect()),
+            own_network_restarts: l.own_restarts(),
             period_estimate_s: l.period().map(|p| p * scale),
             phase: phase_name(l.phase()),
             sample_rate_hz: section.sample_rate_hz,
@@ -478,11 +485,33 @@ pub fn run_command(
                 .map(|d| (d * 1e4).round() / 1e4)
                 .collect::<Vec<_>>()
         );
+        if let (Some(l), Some(r), Some(tm)) = (
+            &result.summary.learner,
+            &result.summary.rewiring,
+            &result.summary.timing,
+        ) {
+            println!(
+                "learner  order {:?}  iterations {:?} (bound {})  phase {}",
+                l.order, r.iterations, r.bound, l.phase
+            );
+            println!(
+                "         max |γ−α| {:.3e}  κ {:?}  periods to 1e-3 {:?}",
+                tm.max_gamma_error, tm.kappa, tm.periods_to_1e_3
+            );
+        }
         println!(
             "wrote    {}/ ({})",
             result.out.display(),
             result.summary.files.join(", ")
         );
+    }
+    if let Some(r) = &result.summary.rewiring
+        && !r.converged
+    {
+        return Err(crate::error::MimicError::NotLearned {
+            periods: cfg.run.periods,
+            out: result.out.clone(),
+        });
     }
     Ok(())
 }

@@ -128,6 +128,7 @@ pub struct Learner {
     tuning_periods: usize,
     noise: NoiseFloor,
     noise_sd: f64,
+    own_restarts: usize,
     threshold: f64,
 }
 
@@ -184,6 +185,7 @@ impl Learner {
             tuning_periods: 0,
             noise: NoiseFloor::default(),
             noise_sd: 0.0,
+            own_restarts: 0,
             threshold: config.criterion.threshold,
             config,
         })
@@ -244,6 +246,12 @@ impl Learner {
         self.noise_sd
     }
 
+    /// How often the learner's own network had to be restarted because extreme γ made it too
+    /// stiff to integrate (see [`Learner::observe`]).
+    pub fn own_restarts(&self) -> usize {
+        self.own_restarts
+    }
+
     /// The edge threshold used at the end of the last interval.
     pub fn threshold(&self) -> f64 {
         self.threshold
@@ -300,7 +308,17 @@ impl Learner {
         }
         if let Some(own) = &mut self.own {
             own.system_mut().set_couplings(self.timing.gamma());
-            own.advance_to(t)?;
+            if own.advance_to(t).is_err() {
+                // Mid-learning γ can be far outside (0, 1) and make y(t) too stiff to follow.
+                // y is the learner's behaviour, not an input of the learning rule: restart it
+                // from the saddle of its first neuron and count the restart.
+                let n = self.config.gamma0.len();
+                let y0 = wlc::initial_state(n, 0, self.config.epsilon);
+                let mut fresh = Solver::new(own.system().clone(), t, &y0, Tolerances::default())?;
+                fresh.system_mut().set_couplings(self.timing.gamma());
+                *own = fresh;
+                self.own_restarts += 1;
+            }
         }
         Ok(report)
     }
