@@ -360,7 +360,9 @@ fn learned_sections(
             gamma0: pair.gamma0.clone(),
             durations_s,
             duration_errors,
-            alpha_estimate: l.last_fits().map(|f| f.iter().map(|f| f.intercept).collect()),
+            alpha_estimate: l
+                .last_fits()
+                .map(|f| f.iter().map(|f| f.intercept).collect()),
             own_network_restarts: l.own_restarts(),
             period_estimate_s: l.period().map(|p| p * scale),
             phase: phase_name(l.phase()),
