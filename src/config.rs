@@ -23,6 +23,41 @@ struct RawConfig {
     teacher: Spanned<RawTeacher>,
     learner: Option<Spanned<RawLearner>>,
     run: Option<RawRun>,
+    backend: Option<Spanned<RawBackend>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBackend {
+    kind: Spanned<String>,
+    selection: Option<Spanned<String>>,
+    arena_m: Option<Spanned<Vec<Spanned<f64>>>>,
+    start: Option<Spanned<Vec<Spanned<f64>>>>,
+    control_rate_hz: Option<Spanned<f64>>,
+    wheel_noise_mps: Option<Spanned<f64>>,
+    camera_rate_hz: Option<Spanned<f64>>,
+    camera_noise_m: Option<Spanned<f64>>,
+    smoothing_s: Option<Spanned<f64>>,
+    platform: Option<RawPlatform>,
+    motifs: Option<Spanned<Vec<Spanned<RawRobotMotif>>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPlatform {
+    wheel_radius_m: Option<Spanned<f64>>,
+    wheel_separation_m: Option<Spanned<f64>>,
+    max_speed_mps: Option<Spanned<f64>>,
+    max_turn_rate_deg_s: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRobotMotif {
+    kind: Spanned<String>,
+    speed_mps: Option<Spanned<f64>>,
+    radius_m: Option<Spanned<f64>>,
+    turn_rate_deg_s: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -100,6 +135,42 @@ pub struct LearnerSection {
     pub noise: f64,
 }
 
+/// The validated robot backend (`[backend] kind = "robot"`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotBackend {
+    /// Platform geometry and limits.
+    pub platform: motifs_robot::Platform,
+    /// One command per motif, motif 1 first.
+    pub motifs: Vec<motifs_robot::WheelCommand>,
+    /// The motif names as written (for pictures).
+    pub motif_kinds: Vec<String>,
+    /// Argmax or blend.
+    pub selection: motifs_robot::Selection,
+    /// Arena width and height, m (for pictures and the bounding-box check).
+    pub arena_m: [f64; 2],
+    /// Start pose (x m, y m, heading rad).
+    pub start: [f64; 3],
+    /// Rate at which the activity drives the wheels, Hz.
+    pub control_rate_hz: f64,
+    /// Standard deviation of wheel-speed noise, m/s.
+    pub wheel_noise_mps: f64,
+    /// Rate of the camera observing the paths, Hz.
+    pub camera_rate_hz: f64,
+    /// Standard deviation of the camera's position noise, m.
+    pub camera_noise_m: f64,
+    /// Half-width of the Savitzky–Golay smoothing window, s.
+    pub smoothing_s: f64,
+}
+
+/// The validated backend section.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Backend {
+    /// No behaviour: the networks alone (`kind = "none"`, or no `[backend]`).
+    None,
+    /// The Pioneer 3DX robot.
+    Robot(Box<RobotBackend>),
+}
+
 /// The validated run section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunConfig {
@@ -130,6 +201,8 @@ pub struct Config {
     pub learner: Option<LearnerSection>,
     /// The run.
     pub run: RunConfig,
+    /// The motif backend.
+    pub backend: Backend,
 }
 
 /// Turns byte offsets into line/column and builds located errors.
@@ -234,6 +307,10 @@ impl Config {
             None => None,
         };
         let run = validate_run(&src, raw.run.as_ref())?;
+        let backend = match &raw.backend {
+            None => Backend::None,
+            Some(b) => validate_backend(&src, b, teacher.order.len())?,
+        };
         let name = path
             .file_stem()
             .map_or_else(|| "run".to_string(), |s| s.to_string_lossy().into_owned());
@@ -246,6 +323,7 @@ impl Config {
             teacher,
             learner,
             run,
+            backend,
         })
     }
 
@@ -454,6 +532,248 @@ fn validate_learner(src: &Source, raw: &Spanned<RawLearner>, n: usize) -> Result
         sample_rate_hz,
         noise,
     })
+}
+
+/// A scalar that must satisfy `ok`, with its default.
+fn scalar(
+    src: &Source,
+    key: &str,
+    v: &Option<Spanned<f64>>,
+    default: f64,
+    ok: impl Fn(f64) -> bool,
+    allowed: &str,
+) -> Result<f64> {
+    match v {
+        None => Ok(default),
+        Some(s) => {
+            let x = *s.get_ref();
+            if ok(x) {
+                Ok(x)
+            } else {
+                src.error(
+                    s.span(),
+                    key,
+                    format!("{x} is out of range: allowed {allowed}"),
+                )
+            }
+        }
+    }
+}
+
+fn validate_backend(src: &Source, raw: &Spanned<RawBackend>, n: usize) -> Result<Backend> {
+    let b = raw.get_ref();
+    match b.kind.get_ref().as_str() {
+        "none" => return Ok(Backend::None),
+        "robot" => {}
+        other => {
+            return src.error(
+                b.kind.span(),
+                "backend.kind",
+                format!("{other:?} is not a backend: allowed \"robot\" or \"none\""),
+            );
+        }
+    }
+    let pos = |v: f64| v > 0.0 && v.is_finite();
+    let defaults = motifs_robot::Platform::default();
+    let platform = match &b.platform {
+        None => defaults,
+        Some(p) => motifs_robot::Platform {
+            wheel_radius: motifs_robot::units::Meters(scalar(
+                src,
+                "backend.platform.wheel_radius_m",
+                &p.wheel_radius_m,
+                defaults.wheel_radius.value(),
+                pos,
+                "a length > 0 m",
+            )?),
+            wheel_separation: motifs_robot::units::Meters(scalar(
+                src,
+                "backend.platform.wheel_separation_m",
+                &p.wheel_separation_m,
+                defaults.wheel_separation.value(),
+                pos,
+                "a length > 0 m",
+            )?),
+            max_speed: motifs_robot::units::MetersPerSecond(scalar(
+                src,
+                "backend.platform.max_speed_mps",
+                &p.max_speed_mps,
+                defaults.max_speed.value(),
+                pos,
+                "a speed > 0 m/s",
+            )?),
+            max_turn_rate: motifs_robot::units::RadiansPerSecond(
+                scalar(
+                    src,
+                    "backend.platform.max_turn_rate_deg_s",
+                    &p.max_turn_rate_deg_s,
+                    defaults.max_turn_rate.value().to_degrees(),
+                    pos,
+                    "a rate > 0 °/s",
+                )?
+                .to_radians(),
+            ),
+        },
+    };
+    let Some(table) = &b.motifs else {
+        return src.error(
+            raw.span(),
+            "backend.motifs",
+            format!("missing: a robot needs one [[backend.motifs]] entry per motif ({n})"),
+        );
+    };
+    if table.get_ref().len() != n {
+        return src.error(
+            table.span(),
+            "backend.motifs",
+            format!(
+                "has {} entries but the order has {n} motifs (one per motif, motif 1 first)",
+                table.get_ref().len()
+            ),
+        );
+    }
+    let mut motifs = Vec::with_capacity(n);
+    let mut kinds = Vec::with_capacity(n);
+    for (j, m) in table.get_ref().iter().enumerate() {
+        let m_ref = m.get_ref();
+        let key = format!("backend.motifs[{j}]");
+        let kind = match m_ref.kind.get_ref().as_str() {
+            "straight" => motifs_robot::MotifKind::Straight,
+            "left" => motifs_robot::MotifKind::Left,
+            "right" => motifs_robot::MotifKind::Right,
+            "spin" => motifs_robot::MotifKind::Spin,
+            other => {
+                return src.error(m_ref.kind.span(), format!("{key}.kind"), format!("{other:?} is not a motif: allowed \"straight\", \"left\", \"right\", \"spin\""));
+            }
+        };
+        let speed = match kind {
+            motifs_robot::MotifKind::Spin => match &m_ref.turn_rate_deg_s {
+                Some(r) => r.get_ref().to_radians(),
+                None => {
+                    return src.error(
+                        m.span(),
+                        format!("{key}.turn_rate_deg_s"),
+                        "missing: a spin needs turn_rate_deg_s (positive: left)",
+                    );
+                }
+            },
+            _ => match &m_ref.speed_mps {
+                Some(v) => *v.get_ref(),
+                None => {
+                    return src.error(
+                        m.span(),
+                        format!("{key}.speed_mps"),
+                        "missing: the motif's linear speed in m/s (negative: reverse)",
+                    );
+                }
+            },
+        };
+        let radius = m_ref.radius_m.as_ref().map(|r| *r.get_ref());
+        match motifs_robot::WheelCommand::new(kind, speed, radius, &platform) {
+            Ok(c) => motifs.push(c),
+            Err(e) => return src.error(m.span(), key, e.to_string()),
+        }
+        kinds.push(m_ref.kind.get_ref().clone());
+    }
+    let selection = match b.selection.as_ref().map(|s| s.get_ref().as_str()) {
+        None | Some("argmax") => motifs_robot::Selection::Argmax,
+        Some("blend") => motifs_robot::Selection::Blend,
+        Some(other) => {
+            let span = b.selection.as_ref().map_or(raw.span(), |s| s.span());
+            return src.error(
+                span,
+                "backend.selection",
+                format!(
+                    "{other:?} is not a selection: allowed \"argmax\" (paper eq. 24) or \"blend\""
+                ),
+            );
+        }
+    };
+    let pair = |key: &str,
+                v: &Option<Spanned<Vec<Spanned<f64>>>>,
+                len: usize,
+                default: Vec<f64>|
+     -> Result<Vec<f64>> {
+        match v {
+            None => Ok(default),
+            Some(list) => {
+                if list.get_ref().len() != len {
+                    return src.error(
+                        list.span(),
+                        key,
+                        format!(
+                            "has {} entries: allowed exactly {len}",
+                            list.get_ref().len()
+                        ),
+                    );
+                }
+                Ok(list.get_ref().iter().map(|x| *x.get_ref()).collect())
+            }
+        }
+    };
+    let arena = pair("backend.arena_m", &b.arena_m, 2, vec![8.0, 3.5])?;
+    if !arena.iter().all(|&a| pos(a)) {
+        return src.error(
+            b.arena_m.as_ref().map_or(raw.span(), |a| a.span()),
+            "backend.arena_m",
+            "allowed two lengths > 0 m (width, height)",
+        );
+    }
+    let start = pair(
+        "backend.start",
+        &b.start,
+        3,
+        vec![arena[0] / 2.0, arena[1] / 2.0, 0.0],
+    )?;
+    let nonneg = |v: f64| (0.0..1.0).contains(&v);
+    Ok(Backend::Robot(Box::new(RobotBackend {
+        platform,
+        motifs,
+        motif_kinds: kinds,
+        selection,
+        arena_m: [arena[0], arena[1]],
+        start: [start[0], start[1], start[2]],
+        control_rate_hz: scalar(
+            src,
+            "backend.control_rate_hz",
+            &b.control_rate_hz,
+            50.0,
+            |v| v > 0.0 && v <= 1e4,
+            "0 < rate ≤ 10000 Hz",
+        )?,
+        wheel_noise_mps: scalar(
+            src,
+            "backend.wheel_noise_mps",
+            &b.wheel_noise_mps,
+            0.0,
+            nonneg,
+            "0 ≤ noise < 1 m/s",
+        )?,
+        camera_rate_hz: scalar(
+            src,
+            "backend.camera_rate_hz",
+            &b.camera_rate_hz,
+            10.0,
+            |v| v > 0.0 && v <= 1e3,
+            "0 < rate ≤ 1000 Hz",
+        )?,
+        camera_noise_m: scalar(
+            src,
+            "backend.camera_noise_m",
+            &b.camera_noise_m,
+            0.0,
+            nonneg,
+            "0 ≤ noise < 1 m",
+        )?,
+        smoothing_s: scalar(
+            src,
+            "backend.smoothing_s",
+            &b.smoothing_s,
+            0.3,
+            |v| v > 0.0 && v <= 60.0,
+            "0 < half-window ≤ 60 s",
+        )?,
+    })))
 }
 
 fn validate_run(src: &Source, raw: Option<&RawRun>) -> Result<RunConfig> {

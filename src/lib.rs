@@ -28,6 +28,7 @@ pub mod metrics;
 pub mod output;
 pub mod pair;
 pub mod plot;
+pub mod robot_run;
 pub mod session;
 pub mod sweep;
 pub mod teacher;

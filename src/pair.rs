@@ -36,14 +36,16 @@ pub fn gamma0(section: &LearnerSection, n: usize) -> Vec<f64> {
     })
 }
 
-/// Standard normal deviate (Box–Muller), reproducible from the generator.
-fn normal(rng: &mut ChaCha8Rng) -> f64 {
+/// A standard normal deviate (Box–Muller), reproducible from the generator.
+pub fn normal(rng: &mut ChaCha8Rng) -> f64 {
     let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
     let u2: f64 = rng.random_range(0.0..1.0);
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
-/// Run the pair for `seconds`; output samples every `thin`-th observation.
+/// Run the pair for `seconds`; `on_sample(x, y, dt)` sees every observation (true teacher
+/// activity, the learner's own activity, the sample spacing in seconds) — the hook of the
+/// motif backends.
 ///
 /// # Errors
 /// A network or learner failure.
@@ -52,6 +54,7 @@ pub fn run_pair(
     teacher: &Teacher,
     section: &LearnerSection,
     seconds: f64,
+    mut on_sample: impl FnMut(&[f64], &[f64], f64),
 ) -> Result<PairRecording> {
     let n = teacher.network.len();
     let scale = teacher.time_scale_s;
@@ -112,6 +115,7 @@ pub fn run_pair(
             rec.events.push(report);
         }
         let y = learner.own_activity().unwrap_or_else(|| vec![0.0; n]);
+        on_sample(&x, &y, 1.0 / rate);
         // The learner's own switches, dated at the sample where the winner changed.
         let w = wlc::argmax(&y);
         if w != own_winner {

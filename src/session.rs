@@ -6,6 +6,7 @@ use crate::figures;
 use crate::metrics;
 use crate::output::{OutputDir, csv};
 use crate::pair::{PairRecording, run_pair, wiring_complete};
+use crate::robot_run::RobotPair;
 use crate::teacher::{Recording, Teacher, record};
 use learning::Phase;
 use serde::Serialize;
@@ -68,6 +69,9 @@ pub struct Summary {
     /// How the durations were learned.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub timing: Option<TimingSummary>,
+    /// Teacher vs learner behaviour (robot backend).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub metric: Option<crate::robot_run::MetricSummary>,
     /// Periods simulated.
     pub periods: usize,
     /// Files written beside the summary.
@@ -181,6 +185,11 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
     let n = teacher.network.len();
     let seconds = cfg.run.periods as f64 * teacher.period_s();
     let mut dir = OutputDir::create(out)?;
+    let robot_cfg = match &cfg.backend {
+        crate::config::Backend::Robot(r) => Some(r.as_ref()),
+        crate::config::Backend::None => None,
+    };
+    let mut metric = None;
     let (rec, learned) = match &cfg.learner {
         None => {
             let rec = record(
@@ -190,12 +199,53 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
                 teacher.time_scale_s,
                 cfg.run.sample_rate_hz,
             )?;
+            if let Some(rc) = robot_cfg {
+                // Teacher alone: its robot driven at the control rate, the learner's robot idle.
+                let mut robots = RobotPair::new(rc, rc.control_rate_hz, 0);
+                let mut solver = wlc::Solver::new(
+                    teacher.network.clone(),
+                    0.0,
+                    &teacher.initial_state(),
+                    wlc::Tolerances::default(),
+                )?;
+                let mut x = vec![0.0; n];
+                let idle = vec![1.0; n];
+                let steps = (seconds * rc.control_rate_hz).round() as usize;
+                for k in 0..steps {
+                    solver.sample(k as f64 / rc.control_rate_hz / teacher.time_scale_s, &mut x)?;
+                    robots.observe(&x, &idle, 1.0 / rc.control_rate_hz);
+                }
+                metric = Some(crate::robot_run::write_robot_outputs(
+                    &mut dir,
+                    rc,
+                    &robots,
+                    teacher.period_s(),
+                    cfg.run.periods,
+                    0,
+                )?);
+            }
             (rec, None)
         }
         Some(section) => {
-            let pair = run_pair(cfg, &teacher, section, seconds)?;
+            let mut robots =
+                robot_cfg.map(|rc| RobotPair::new(rc, section.sample_rate_hz, section.seed));
+            let pair = run_pair(cfg, &teacher, section, seconds, |x, y, dt| {
+                if let Some(r) = robots.as_mut() {
+                    r.observe(x, y, dt);
+                }
+            })?;
             let sections = learned_sections(cfg, &teacher, section, &pair);
             write_pair_outputs(&mut dir, &teacher, &pair, &sections.2)?;
+            if let (Some(rc), Some(r)) = (robot_cfg, robots.as_ref()) {
+                metric = Some(crate::robot_run::write_robot_outputs(
+                    &mut dir,
+                    rc,
+                    r,
+                    teacher.period_s(),
+                    cfg.run.periods,
+                    section.seed,
+                )?);
+            }
             (pair.teacher.clone(), Some(sections))
         }
     };
@@ -240,6 +290,7 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
         learner,
         rewiring,
         timing,
+        metric,
         periods: cfg.run.periods,
         files: {
             let mut f = dir.written().to_vec();

@@ -1,2 +1,29 @@
-//! Pioneer 3DX motif backend (paper sec. V).
+//! # motifs-robot — a Pioneer 3DX motif backend and the curvature distance D(t)
+//!
+//! Paper sec. V: each neuron of a WLC network drives one wheel command (go straight, turn left,
+//! turn right, …) while it is the most active; the robot's path is compared with another's by
+//! the curvature distance D(t), invariant to translation, rotation and phase lag.
+//!
+//! ```
+//! use motifs_robot::{MotifKind, Platform, Robot, Selection, WheelCommand};
+//! use wlc::{drive, Couplings, Motifs, Network, Pathway, Solver, Tolerances, initial_state};
+//! let p = Platform::default();
+//! let cmd = |k, r| WheelCommand::new(k, 0.1, r, &p).unwrap();
+//! let table = vec![cmd(MotifKind::Straight, None), cmd(MotifKind::Left, Some(0.17)), cmd(MotifKind::Right, Some(0.17))];
+//! let net = Network::new(Pathway::from_order(&[1, 3, 2]).unwrap(),
+//!     Couplings::teacher(vec![0.2, 0.6, 0.8]).unwrap(), 1e-4).unwrap();
+//! let mut solver = Solver::new(net, 0.0, &initial_state(3, 0, 1e-4), Tolerances::default()).unwrap();
+//! let mut robot = Robot::new(p, table, Selection::Argmax, 20.0);
+//! drive(&mut solver, &mut robot, 60.0, 0.4).unwrap();
+//! assert_eq!(robot.behaviour().len(), 1201);
+//! ```
 #![warn(missing_docs)]
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod curvature;
+pub mod pioneer;
+pub mod robot;
+pub mod units;
+
+pub use pioneer::{CommandError, MotifKind, Platform, Pose, WheelCommand};
+pub use robot::{PathSample, Robot, Selection};

@@ -100,22 +100,44 @@ impl WheelCommand {
     /// # Errors
     /// A missing or non-positive radius for a turn, or a wheel, speed or turn rate beyond the
     /// platform's limits.
-    pub fn new(kind: MotifKind, speed: f64, radius: Option<f64>, platform: &Platform) -> Result<Self, CommandError> {
+    pub fn new(
+        kind: MotifKind,
+        speed: f64,
+        radius: Option<f64>,
+        platform: &Platform,
+    ) -> Result<Self, CommandError> {
         if !speed.is_finite() {
-            return Err(CommandError::Parameter { what: "speed_mps", value: speed, allowed: "a finite number".into() });
+            return Err(CommandError::Parameter {
+                what: "speed_mps",
+                value: speed,
+                allowed: "a finite number".into(),
+            });
         }
         let turn = |sign: f64| -> Result<Self, CommandError> {
             let r = radius.unwrap_or(f64::NAN);
             if !(r > 0.0 && r.is_finite()) {
-                return Err(CommandError::Parameter { what: "radius_m", value: r, allowed: "a finite radius > 0 m (required for left and right turns)".into() });
+                return Err(CommandError::Parameter {
+                    what: "radius_m",
+                    value: r,
+                    allowed: "a finite radius > 0 m (required for left and right turns)".into(),
+                });
             }
-            Ok(Self { speed: MetersPerSecond(speed), turn_rate: RadiansPerSecond(sign * speed / r) })
+            Ok(Self {
+                speed: MetersPerSecond(speed),
+                turn_rate: RadiansPerSecond(sign * speed / r),
+            })
         };
         let cmd = match kind {
-            MotifKind::Straight => Self { speed: MetersPerSecond(speed), turn_rate: RadiansPerSecond(0.0) },
+            MotifKind::Straight => Self {
+                speed: MetersPerSecond(speed),
+                turn_rate: RadiansPerSecond(0.0),
+            },
             MotifKind::Left => turn(1.0)?,
             MotifKind::Right => turn(-1.0)?,
-            MotifKind::Spin => Self { speed: MetersPerSecond(0.0), turn_rate: RadiansPerSecond(speed) },
+            MotifKind::Spin => Self {
+                speed: MetersPerSecond(0.0),
+                turn_rate: RadiansPerSecond(speed),
+            },
         };
         cmd.check(platform)?;
         Ok(cmd)
@@ -124,14 +146,19 @@ impl WheelCommand {
     /// Left and right wheel (contact point) speeds: `v ∓ ω b / 2`.
     pub fn wheel_speeds(&self, platform: &Platform) -> (MetersPerSecond, MetersPerSecond) {
         let half = self.turn_rate.value() * platform.wheel_separation.value() / 2.0;
-        (MetersPerSecond(self.speed.value() - half), MetersPerSecond(self.speed.value() + half))
+        (
+            MetersPerSecond(self.speed.value() - half),
+            MetersPerSecond(self.speed.value() + half),
+        )
     }
 
     /// The command that wheel speeds produce (inverse of [`WheelCommand::wheel_speeds`]).
     pub fn from_wheels(left: MetersPerSecond, right: MetersPerSecond, platform: &Platform) -> Self {
         Self {
             speed: MetersPerSecond(0.5 * (left.value() + right.value())),
-            turn_rate: RadiansPerSecond((right.value() - left.value()) / platform.wheel_separation.value()),
+            turn_rate: RadiansPerSecond(
+                (right.value() - left.value()) / platform.wheel_separation.value(),
+            ),
         }
     }
 
@@ -139,9 +166,21 @@ impl WheelCommand {
         let (l, r) = self.wheel_speeds(p);
         let limits = [
             ("speed (m/s)", self.speed.value().abs(), p.max_speed.value()),
-            ("turn rate (rad/s)", self.turn_rate.value().abs(), p.max_turn_rate.value()),
-            ("left wheel speed (m/s)", l.value().abs(), p.max_speed.value()),
-            ("right wheel speed (m/s)", r.value().abs(), p.max_speed.value()),
+            (
+                "turn rate (rad/s)",
+                self.turn_rate.value().abs(),
+                p.max_turn_rate.value(),
+            ),
+            (
+                "left wheel speed (m/s)",
+                l.value().abs(),
+                p.max_speed.value(),
+            ),
+            (
+                "right wheel speed (m/s)",
+                r.value().abs(),
+                p.max_speed.value(),
+            ),
         ];
         for (what, value, limit) in limits {
             if value > limit {
@@ -166,7 +205,10 @@ pub struct Pose {
 impl Pose {
     /// As an `Isometry2` (for rotations and translations of whole paths).
     pub fn isometry(&self) -> Isometry2<f64> {
-        Isometry2::new(Vector2::new(self.x.value(), self.y.value()), self.heading.value())
+        Isometry2::new(
+            Vector2::new(self.x.value(), self.y.value()),
+            self.heading.value(),
+        )
     }
 
     /// Drive `cmd` for `dt` exactly: a straight segment or a circular arc, no Euler error.
@@ -184,9 +226,16 @@ impl Pose {
             (v * t * th.cos(), v * t * th.sin())
         } else {
             let r = v / w;
-            (r * ((th + w * t).sin() - th.sin()), -r * ((th + w * t).cos() - th.cos()))
+            (
+                r * ((th + w * t).sin() - th.sin()),
+                -r * ((th + w * t).cos() - th.cos()),
+            )
         };
-        Pose { x: self.x + Meters(dx), y: self.y + Meters(dy), heading: Radians(th + w * t) }
+        Pose {
+            x: self.x + Meters(dx),
+            y: self.y + Meters(dy),
+            heading: Radians(th + w * t),
+        }
     }
 }
 
@@ -196,7 +245,10 @@ mod tests {
 
     #[test]
     fn straight_moves_v_t_along_the_heading() {
-        let p = Pose { heading: Radians(0.3), ..Default::default() };
+        let p = Pose {
+            heading: Radians(0.3),
+            ..Default::default()
+        };
         let cmd = WheelCommand::new(MotifKind::Straight, 0.1, None, &Platform::default()).unwrap();
         let q = p.advance(&cmd, Seconds(7.0));
         assert!((q.x.value() - 0.7 * 0.3f64.cos()).abs() < 1e-15);
@@ -214,7 +266,10 @@ mod tests {
             for _ in 0..1000 {
                 p = p.advance(&cmd, Seconds(period / 1000.0));
             }
-            assert!(p.x.value().abs() < 1e-12 && p.y.value().abs() < 1e-12, "{p:?}");
+            assert!(
+                p.x.value().abs() < 1e-12 && p.y.value().abs() < 1e-12,
+                "{p:?}"
+            );
             let half = Pose::default().advance(&cmd, Seconds(period / 2.0));
             let side = if kind == MotifKind::Left { 1.0 } else { -1.0 };
             assert!((half.y.value() - side * 0.34).abs() < 1e-12);
@@ -230,16 +285,30 @@ mod tests {
         assert!((l.value() - (0.1 - w * 0.165)).abs() < 1e-15);
         assert!((r.value() - (0.1 + w * 0.165)).abs() < 1e-15);
         let back = WheelCommand::from_wheels(l, r, &p);
-        assert!((back.turn_rate.value() - w).abs() < 1e-12 && (back.speed.value() - 0.1).abs() < 1e-15);
+        assert!(
+            (back.turn_rate.value() - w).abs() < 1e-12 && (back.speed.value() - 0.1).abs() < 1e-15
+        );
     }
 
     #[test]
     fn rejects_commands_beyond_the_limits() {
         let p = Platform::default();
-        assert!(matches!(WheelCommand::new(MotifKind::Straight, 1.5, None, &p), Err(CommandError::Limit { .. })));
-        assert!(matches!(WheelCommand::new(MotifKind::Spin, 6.0, None, &p), Err(CommandError::Limit { .. })));
+        assert!(matches!(
+            WheelCommand::new(MotifKind::Straight, 1.5, None, &p),
+            Err(CommandError::Limit { .. })
+        ));
+        assert!(matches!(
+            WheelCommand::new(MotifKind::Spin, 6.0, None, &p),
+            Err(CommandError::Limit { .. })
+        ));
         // 1.0 m/s on a 5 cm radius: the outer wheel would need 1.0 + 20·0.165 = 4.3 m/s.
-        assert!(matches!(WheelCommand::new(MotifKind::Left, 1.0, Some(0.05), &p), Err(CommandError::Limit { .. })));
-        assert!(matches!(WheelCommand::new(MotifKind::Left, 0.1, None, &p), Err(CommandError::Parameter { .. })));
+        assert!(matches!(
+            WheelCommand::new(MotifKind::Left, 1.0, Some(0.05), &p),
+            Err(CommandError::Limit { .. })
+        ));
+        assert!(matches!(
+            WheelCommand::new(MotifKind::Left, 0.1, None, &p),
+            Err(CommandError::Parameter { .. })
+        ));
     }
 }

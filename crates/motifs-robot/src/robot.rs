@@ -1,0 +1,188 @@
+//! The robot as a motif backend: a motif table, argmax or blended selection, wheel noise, and
+//! the recorded path.
+
+use crate::pioneer::{Platform, Pose, WheelCommand};
+use crate::units::{MetersPerSecond, RadiansPerSecond, Seconds};
+use wlc::Motifs;
+
+/// How the activity picks the command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Selection {
+    /// The motif of the most active neuron (paper eq. 24).
+    Argmax,
+    /// A blend: speed and turn rate weighted by x_j / Σx (smooth at switches).
+    Blend,
+}
+
+/// One sample of a path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathSample {
+    /// Time, s.
+    pub t: f64,
+    /// Pose at `t`.
+    pub pose: Pose,
+    /// The motif running from `t` on (0-based).
+    pub motif: usize,
+}
+
+/// A differential-drive robot driven by a network's activity.
+///
+/// ```
+/// use motifs_robot::{MotifKind, Platform, Robot, Selection, WheelCommand};
+/// use wlc::Motifs;
+/// let p = Platform::default();
+/// let table = vec![
+///     WheelCommand::new(MotifKind::Straight, 0.1, None, &p).unwrap(),
+///     WheelCommand::new(MotifKind::Left, 0.1, Some(0.17), &p).unwrap(),
+///     WheelCommand::new(MotifKind::Right, 0.1, Some(0.17), &p).unwrap(),
+/// ];
+/// let mut robot = Robot::new(p, table, Selection::Argmax, 50.0);
+/// for _ in 0..50 {
+///     robot.advance(&[0.9, 0.05, 0.05], 0.02); // one second straight ahead
+/// }
+/// let end = robot.behaviour().last().unwrap().pose;
+/// assert!((end.x.value() - 0.1).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Robot {
+    platform: Platform,
+    table: Vec<WheelCommand>,
+    selection: Selection,
+    rate_hz: f64,
+    start: Pose,
+    path: Vec<PathSample>,
+    t: f64,
+    wheel_noise: f64,
+    rng: u64,
+}
+
+impl Robot {
+    /// A robot with a motif table (one command per neuron), sampled at `rate_hz`, starting at
+    /// the origin facing +x.
+    pub fn new(
+        platform: Platform,
+        table: Vec<WheelCommand>,
+        selection: Selection,
+        rate_hz: f64,
+    ) -> Self {
+        Self {
+            platform,
+            table,
+            selection,
+            rate_hz,
+            start: Pose::default(),
+            path: Vec::new(),
+            t: 0.0,
+            wheel_noise: 0.0,
+            rng: 0x2545_F491_4F6C_DD1D,
+        }
+    }
+
+    /// Start from `pose` instead of the origin.
+    pub fn with_start(mut self, pose: Pose) -> Self {
+        self.start = pose;
+        self
+    }
+
+    /// Add Gaussian noise of standard deviation `sd` m/s to each wheel's speed, independently
+    /// per sample, reproducible from `seed`.
+    pub fn with_wheel_noise(mut self, sd: f64, seed: u64) -> Self {
+        self.wheel_noise = sd;
+        self.rng = seed ^ 0x9E37_79B9_7F4A_7C15;
+        self
+    }
+
+    fn normal(&mut self) -> f64 {
+        // xorshift64* then Box–Muller: small, reproducible, no dependency.
+        let mut next = || {
+            self.rng ^= self.rng >> 12;
+            self.rng ^= self.rng << 25;
+            self.rng ^= self.rng >> 27;
+            ((self.rng.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5)
+                / (1u64 << 53) as f64
+        };
+        let (u1, u2) = (next(), next());
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+
+    fn command(&self, x: &[f64]) -> (WheelCommand, usize) {
+        let on = wlc::argmax(x);
+        match self.selection {
+            Selection::Argmax => (self.table[on], on),
+            Selection::Blend => {
+                let total: f64 = x
+                    .iter()
+                    .map(|v| v.max(0.0))
+                    .sum::<f64>()
+                    .max(f64::MIN_POSITIVE);
+                let (mut v, mut w) = (0.0, 0.0);
+                for (c, &xj) in self.table.iter().zip(x) {
+                    v += c.speed.value() * xj.max(0.0) / total;
+                    w += c.turn_rate.value() * xj.max(0.0) / total;
+                }
+                (
+                    WheelCommand {
+                        speed: MetersPerSecond(v),
+                        turn_rate: RadiansPerSecond(w),
+                    },
+                    on,
+                )
+            }
+        }
+    }
+}
+
+impl Motifs for Robot {
+    type Behaviour = Vec<PathSample>;
+
+    fn motif_count(&self) -> usize {
+        self.table.len()
+    }
+
+    fn advance(&mut self, x: &[f64], dt: f64) {
+        let (mut cmd, motif) = self.command(x);
+        if self.wheel_noise > 0.0 {
+            let (l, r) = cmd.wheel_speeds(&self.platform);
+            let (nl, nr) = (
+                self.normal() * self.wheel_noise,
+                self.normal() * self.wheel_noise,
+            );
+            cmd = WheelCommand::from_wheels(
+                l + MetersPerSecond(nl),
+                r + MetersPerSecond(nr),
+                &self.platform,
+            );
+        }
+        let pose = self.path.last().map_or(self.start, |s| s.pose);
+        if self.path.is_empty() {
+            self.path.push(PathSample {
+                t: 0.0,
+                pose,
+                motif,
+            });
+        }
+        self.t += dt;
+        let next = pose.advance(&cmd, Seconds(dt));
+        if let Some(last) = self.path.last_mut() {
+            last.motif = motif;
+        }
+        self.path.push(PathSample {
+            t: self.t,
+            pose: next,
+            motif,
+        });
+    }
+
+    fn behaviour(&self) -> &Vec<PathSample> {
+        &self.path
+    }
+
+    fn sample_rate_hz(&self) -> f64 {
+        self.rate_hz
+    }
+
+    fn reset(&mut self) {
+        self.path.clear();
+        self.t = 0.0;
+    }
+}

@@ -1,0 +1,358 @@
+//! The robot backend in a run: both robots driven by their networks, the camera that watches
+//! them, the curvature distance D(t) and the pictures (paper sec. V, Fig. 5).
+
+use crate::config::RobotBackend;
+use crate::error::Result;
+use crate::output::{OutputDir, csv};
+use crate::plot::{Chart, Series, color, escape};
+use motifs_robot::curvature::{Smoother, curvature, distance};
+use motifs_robot::units::{Meters, Radians};
+use motifs_robot::{PathSample, Pose, Robot};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::fmt::Write;
+use wlc::Motifs;
+
+/// The two robots of a pair, advanced every `every`-th observation sample.
+#[derive(Debug, Clone)]
+pub struct RobotPair {
+    /// The teacher's robot.
+    pub teacher: Robot,
+    /// The learner's robot.
+    pub learner: Robot,
+    every: usize,
+    count: usize,
+}
+
+impl RobotPair {
+    /// Robots for `cfg`, fed at `sample_rate_hz` (decimated to the backend's control rate).
+    pub fn new(cfg: &RobotBackend, sample_rate_hz: f64, seed: u64) -> Self {
+        let every = ((sample_rate_hz / cfg.control_rate_hz).round() as usize).max(1);
+        let start = Pose {
+            x: Meters(cfg.start[0]),
+            y: Meters(cfg.start[1]),
+            heading: Radians(cfg.start[2]),
+        };
+        let make = |s: u64| {
+            Robot::new(
+                cfg.platform,
+                cfg.motifs.clone(),
+                cfg.selection,
+                sample_rate_hz / every as f64,
+            )
+            .with_start(start)
+            .with_wheel_noise(cfg.wheel_noise_mps, s)
+        };
+        Self {
+            teacher: make(seed),
+            learner: make(seed.wrapping_add(1)),
+            every,
+            count: 0,
+        }
+    }
+
+    /// Feed one observation sample of both networks; `dt` is the sample spacing, s.
+    pub fn observe(&mut self, x: &[f64], y: &[f64], dt: f64) {
+        if self.count % self.every == 0 {
+            let step = dt * self.every as f64;
+            self.teacher.advance(x, step);
+            self.learner.advance(y, step);
+        }
+        self.count += 1;
+    }
+}
+
+/// The `metric` section of `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct MetricSummary {
+    /// D at the end of the run (1/m).
+    pub final_distance: Option<f64>,
+    /// D at the end of each teacher period (from the second on; the first has no history).
+    pub distance_at_period: Vec<Option<f64>>,
+    /// D between two independently observed copies of the teacher's own path: the floor set by
+    /// camera noise and smoothing.
+    pub noise_floor: f64,
+    /// Fraction of the last period in which the learner runs the same motif as the teacher at
+    /// the best lag. D cannot tell motifs that move alike apart (M1/M2 both go straight); this,
+    /// `learner.order` and `learner.duration_errors` can.
+    pub motif_agreement_last_period: Option<f64>,
+    /// Bounding box of the teacher's path, m: [x_min, y_min, x_max, y_max].
+    pub teacher_bounding_box_m: [f64; 4],
+    /// True when the teacher's path stays inside the arena.
+    pub teacher_fits_arena: bool,
+    /// Camera rate and noise, and the smoothing half-window used.
+    pub camera_rate_hz: f64,
+    /// Camera position noise, m.
+    pub camera_noise_m: f64,
+    /// Smoothing half-window, s.
+    pub smoothing_s: f64,
+}
+
+/// What the camera sees: the path every 1/rate s with Gaussian position noise.
+pub fn observe_path(
+    path: &[PathSample],
+    rate_hz: f64,
+    noise_m: f64,
+    seed: u64,
+) -> (Vec<(f64, f64)>, f64) {
+    let dt = if path.len() > 1 {
+        path[1].t - path[0].t
+    } else {
+        1.0
+    };
+    let every = ((1.0 / (rate_hz * dt)).round() as usize).max(1);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let pts = path
+        .iter()
+        .step_by(every)
+        .map(|s| {
+            (
+                s.pose.x.value() + noise_m * crate::pair::normal(&mut rng),
+                s.pose.y.value() + noise_m * crate::pair::normal(&mut rng),
+            )
+        })
+        .collect();
+    (pts, dt * every as f64)
+}
+
+/// D(t) of two observed paths on the camera grid: (t, D) pairs.
+pub fn distance_series(
+    teacher: &[(f64, f64)],
+    learner: &[(f64, f64)],
+    h: f64,
+    period_s: f64,
+    smoothing_s: f64,
+) -> Vec<(f64, f64)> {
+    let smoother = Smoother::cubic((smoothing_s / h).round() as usize);
+    let ct = curvature(teacher, h, &smoother);
+    let cl = curvature(learner, h, &smoother);
+    let window = (period_s / h).round() as usize;
+    distance(&ct, &cl, window)
+        .into_iter()
+        .map(|(i, d)| (i as f64 * h, d))
+        .collect()
+}
+
+fn bounding_box(path: &[PathSample]) -> [f64; 4] {
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for s in path {
+        let (x, y) = (s.pose.x.value(), s.pose.y.value());
+        b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
+    }
+    b
+}
+
+fn motif_agreement(teacher: &[PathSample], learner: &[PathSample], window: usize) -> Option<f64> {
+    let m = teacher.len().min(learner.len());
+    if m < 2 * window || window == 0 {
+        return None;
+    }
+    let start = m - window;
+    (0..=window)
+        .map(|lag| {
+            (start..m)
+                .filter(|&s| teacher[s].motif == learner[s - lag].motif)
+                .count() as f64
+                / window as f64
+        })
+        .reduce(f64::max)
+}
+
+/// Write the paths, the distance and the picture; return the metric section.
+///
+/// # Errors
+/// An output that cannot be written.
+pub fn write_robot_outputs(
+    dir: &mut OutputDir,
+    cfg: &RobotBackend,
+    pair: &RobotPair,
+    period_s: f64,
+    periods: usize,
+    seed: u64,
+) -> Result<MetricSummary> {
+    let (tp, lp) = (pair.teacher.behaviour(), pair.learner.behaviour());
+    let header: Vec<String> = ["t", "x", "y", "heading", "motif"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let rows = |p: &[PathSample]| {
+        p.iter()
+            .map(|s| {
+                vec![
+                    s.t,
+                    s.pose.x.value(),
+                    s.pose.y.value(),
+                    s.pose.heading.value(),
+                    (s.motif + 1) as f64,
+                ]
+            })
+            .collect::<Vec<_>>()
+    };
+    dir.write(
+        "teacher_path.csv",
+        csv(&header, rows(tp).into_iter()).as_bytes(),
+    )?;
+    dir.write(
+        "learner_path.csv",
+        csv(&header, rows(lp).into_iter()).as_bytes(),
+    )?;
+    let (ot, h) = observe_path(tp, cfg.camera_rate_hz, cfg.camera_noise_m, seed ^ 0xC0FFEE);
+    let (ol, _) = observe_path(lp, cfg.camera_rate_hz, cfg.camera_noise_m, seed ^ 0xBEEF);
+    let d = distance_series(&ot, &ol, h, period_s, cfg.smoothing_s);
+    let (ot2, _) = observe_path(tp, cfg.camera_rate_hz, cfg.camera_noise_m, seed ^ 0xF00D);
+    let floor = distance_series(&ot, &ot2, h, period_s, cfg.smoothing_s)
+        .last()
+        .map_or(0.0, |p| p.1);
+    dir.write(
+        "distance.csv",
+        csv(
+            &["t".to_string(), "D".to_string()],
+            d.iter().map(|&(t, v)| vec![t, v]),
+        )
+        .as_bytes(),
+    )?;
+    let at = |t: f64| {
+        d.iter()
+            .rev()
+            .find(|p| p.0 <= t + 1e-9)
+            .filter(|p| p.0 >= t - h * 1.5)
+            .map(|p| p.1)
+    };
+    let bbox = bounding_box(tp);
+    let control_window = if tp.len() > 1 {
+        (period_s / (tp[1].t - tp[0].t)).round() as usize
+    } else {
+        0
+    };
+    let metric = MetricSummary {
+        final_distance: d.last().map(|p| p.1),
+        distance_at_period: (1..=periods).map(|k| at(k as f64 * period_s)).collect(),
+        noise_floor: floor,
+        motif_agreement_last_period: motif_agreement(tp, lp, control_window),
+        teacher_bounding_box_m: bbox,
+        teacher_fits_arena: bbox[0] >= 0.0
+            && bbox[1] >= 0.0
+            && bbox[2] <= cfg.arena_m[0]
+            && bbox[3] <= cfg.arena_m[1],
+        camera_rate_hz: cfg.camera_rate_hz,
+        camera_noise_m: cfg.camera_noise_m,
+        smoothing_s: cfg.smoothing_s,
+    };
+    dir.write("paths.svg", paths_svg(cfg, tp, lp, &d).as_bytes())?;
+    Ok(metric)
+}
+
+/// Like the paper's Fig. 5: teacher and learner paths side by side in the arena, coloured by
+/// motif and fading with age, and D(t) below.
+pub fn paths_svg(
+    cfg: &RobotBackend,
+    teacher: &[PathSample],
+    learner: &[PathSample],
+    d: &[(f64, f64)],
+) -> String {
+    let n = cfg.motifs.len();
+    let (aw, ah) = (cfg.arena_m[0], cfg.arena_m[1]);
+    // Each panel shows the arena and, if the robot left it, everything it drove.
+    let view = |path: &[PathSample]| {
+        let b = bounding_box(path);
+        let (x0, y0) = (b[0].min(0.0) - 0.1, b[1].min(0.0) - 0.1);
+        let (x1, y1) = (b[2].max(aw) + 0.1, b[3].max(ah) + 0.1);
+        [x0, y0, x1, y1]
+    };
+    let views = [view(teacher), view(learner)];
+    let panel_w = 540.0;
+    let inner_w = panel_w - 40.0;
+    let inner_h = views
+        .iter()
+        .map(|v| (v[3] - v[1]) * inner_w / (v[2] - v[0]))
+        .fold(0.0, f64::max)
+        .min(700.0);
+    let panel_h = inner_h + 70.0;
+    let width = 2.0 * panel_w;
+    let chart_h = 260.0;
+    let height = panel_h + chart_h + 30.0;
+    let mut svg = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"#
+    );
+    for (k, (title, path)) in [("A  teacher", teacher), ("B  learner", learner)]
+        .into_iter()
+        .enumerate()
+    {
+        let v = views[k];
+        let scale = (inner_w / (v[2] - v[0])).min(inner_h / (v[3] - v[1]));
+        let ox = k as f64 * panel_w + 20.0;
+        let oy = 40.0;
+        let sx = |x: f64| ox + (x - v[0]) * scale;
+        let sy = |y: f64| oy + (v[3] - y) * scale;
+        let _ = write!(
+            svg,
+            r#"<text x="{ox:.1}" y="24" font-size="14" font-weight="bold">{}</text>"#,
+            escape(title)
+        );
+        let _ = write!(
+            svg,
+            r##"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="#fafafa" stroke="#444"/>"##,
+            sx(0.0),
+            sy(ah),
+            aw * scale,
+            ah * scale
+        );
+        let end = path.last().map_or(1.0, |s| s.t).max(1e-9);
+        let px = |s: &PathSample| (sx(s.pose.x.value()), sy(s.pose.y.value()));
+        // One polyline per run of a motif; opacity grows with time (the brighter, the newer).
+        let mut i = 0;
+        while i + 1 < path.len() {
+            let motif = path[i].motif;
+            let mut j = i;
+            let mut pts = String::new();
+            while j + 1 < path.len() && path[j].motif == motif {
+                let (x, y) = px(&path[j]);
+                let _ = write!(pts, "{x:.1},{y:.1} ");
+                j += 1;
+            }
+            let (x, y) = px(&path[j]);
+            let _ = write!(pts, "{x:.1},{y:.1}");
+            let opacity = 0.15 + 0.85 * path[i].t / end;
+            let _ = write!(
+                svg,
+                r#"<polyline points="{pts}" fill="none" stroke="{}" stroke-width="2" stroke-opacity="{opacity:.2}"/>"#,
+                color(motif, n)
+            );
+            i = j;
+        }
+        for (m, kind) in cfg.motif_kinds.iter().enumerate() {
+            let lx = ox + 8.0 + m as f64 * 80.0;
+            let ly = oy + inner_h + 24.0;
+            let _ = write!(
+                svg,
+                r#"<rect x="{lx:.1}" y="{:.1}" width="12" height="12" fill="{}"/><text x="{:.1}" y="{ly:.1}" font-size="11">M{} {}</text>"#,
+                ly - 10.0,
+                color(m, n),
+                lx + 16.0,
+                m + 1,
+                escape(kind)
+            );
+        }
+    }
+    let chart = Chart {
+        title: "C  curvature distance D(t) between teacher and learner (paper eq. 26)".into(),
+        x_label: "time (s)".into(),
+        y_label: "D (1/m)".into(),
+        series: vec![Series {
+            label: "D(t)".into(),
+            color: "#222".into(),
+            points: d.to_vec(),
+            dashed: false,
+        }],
+        ..Default::default()
+    };
+    chart.render_into(&mut svg, 0.0, panel_h + 10.0, width, chart_h);
+    svg.push_str("</svg>\n");
+    svg
+}
