@@ -5,7 +5,7 @@ use crate::config::RobotBackend;
 use crate::error::Result;
 use crate::output::{OutputDir, csv};
 use crate::plot::{Chart, Series, color, escape};
-use motifs_robot::curvature::{Smoother, curvature, distance};
+use motifs_robot::curvature::{Smoother, distance_of_paths};
 use motifs_robot::units::{Meters, Radians};
 use motifs_robot::{PathSample, Pose, Robot};
 use rand::SeedableRng;
@@ -125,13 +125,7 @@ pub fn distance_series(
     smoothing_s: f64,
 ) -> Vec<(f64, f64)> {
     let smoother = Smoother::cubic((smoothing_s / h).round() as usize);
-    let ct = curvature(teacher, h, &smoother);
-    let cl = curvature(learner, h, &smoother);
-    let window = (period_s / h).round() as usize;
-    distance(&ct, &cl, window)
-        .into_iter()
-        .map(|(i, d)| (i as f64 * h, d))
-        .collect()
+    distance_of_paths(teacher, learner, h, period_s, &smoother)
 }
 
 fn bounding_box(path: &[PathSample]) -> [f64; 4] {

@@ -344,3 +344,108 @@ fn sweep_small_meets_theorem_three() {
         assert_eq!((cells[4], cells[5]), ("0", "0"), "{line}");
     }
 }
+
+#[test]
+fn robot_flower_learns_the_order_and_writes_paths_and_distance() {
+    let out = temp_dir("flower");
+    let o = mimic(&[
+        "run",
+        "configs/robot-flower.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--periods",
+        "8",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["learner"]["order"], serde_json::json!([1, 3, 6, 4, 2, 5]));
+    assert!(s["rewiring"]["iterations"].as_u64().unwrap() <= 5);
+    let m = &s["metric"];
+    let d: Vec<f64> = m["distance_at_period"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|v| v.as_f64())
+        .collect();
+    let floor = m["noise_floor"].as_f64().unwrap();
+    assert!(
+        d[0] > 4.0 * floor && *d.last().unwrap() < 2.0 * floor,
+        "{d:?} floor {floor}"
+    );
+    for f in [
+        "teacher_path.csv",
+        "learner_path.csv",
+        "distance.csv",
+        "paths.svg",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let csv = std::fs::read_to_string(out.join("teacher_path.csv")).unwrap();
+    assert!(csv.starts_with("t,x,y,heading,motif\n"));
+    let learner = std::fs::read_to_string(out.join("learner_path.csv")).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        learner.lines().count(),
+        "same time grid"
+    );
+}
+
+#[test]
+fn robot_zigzag_fits_the_arena_and_turns_both_ways_equally() {
+    let out = temp_dir("zigzag");
+    let o = mimic(&[
+        "run",
+        "configs/robot-zigzag.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["metric"]["teacher_fits_arena"], true);
+    let d: Vec<f64> = serde_json::from_value(s["teacher"]["durations_s"].clone()).unwrap();
+    assert!(((d[2] + d[3]) - (d[4] + d[5])).abs() < 1e-3);
+}
+
+#[test]
+fn bad_robot_configs_exit_2() {
+    let dir = temp_dir("badrobot");
+    let base =
+        "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[backend]\nkind = \"robot\"\n";
+    let m =
+        |k: &str| format!("[[backend.motifs]]\nkind = \"{k}\"\nspeed_mps = 0.1\nradius_m = 0.17\n");
+    let cases = [
+        (
+            format!("{base}{}{}", m("straight"), m("left")),
+            "backend.motifs: has 2 entries but the order has 3 motifs",
+        ),
+        (
+            format!("{base}{}{}{}", m("straight"), m("left"), m("loop")),
+            "backend.motifs[2].kind: \"loop\" is not a motif",
+        ),
+        (
+            format!(
+                "{base}{}{}[[backend.motifs]]\nkind = \"left\"\nspeed_mps = 1.0\nradius_m = 0.05\n",
+                m("straight"),
+                m("left")
+            ),
+            "backend.motifs[2]: turn rate (rad/s) 20.0000 exceeds the platform limit 5.2360",
+        ),
+        (
+            "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[backend]\nkind = \"laser\"\n"
+                .to_string(),
+            "backend.kind: \"laser\" is not a backend",
+        ),
+    ];
+    for (text, want) in cases {
+        std::fs::write(dir.join("bad.toml"), &text).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_mimic"))
+            .args(["check", "bad.toml"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{text}: {}", stderr(&o));
+        assert!(stderr(&o).contains(want), "want {want}\ngot {}", stderr(&o));
+    }
+}

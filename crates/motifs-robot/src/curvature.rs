@@ -22,7 +22,8 @@ use nalgebra::DMatrix;
 /// ends of the path).
 #[derive(Debug, Clone)]
 pub struct Smoother {
-    half_window: usize,
+    /// Half-width of the window, samples.
+    pub half_window: usize,
     order: usize,
     // (order+1) × (2m+1) pseudo-inverse of the Vandermonde matrix on offsets −m..m.
     pinv: DMatrix<f64>,
@@ -173,4 +174,36 @@ pub fn distance(teacher: &[f64], learner: &[f64], window: usize) -> Vec<(usize, 
         }
     }
     out
+}
+
+/// D(t) of two paths sampled every `h` seconds with the same `smoother`, over windows of
+/// `period` seconds: `(t, D)` pairs. The last `half_window` samples of each curvature are
+/// dropped: there the fit window is shifted inwards and its estimate is biased, so D(t) is
+/// reported up to the end of the data minus the smoother's half-width.
+///
+/// ```
+/// use motifs_robot::curvature::{distance_of_paths, Smoother};
+/// let circle = |phase: f64| -> Vec<(f64, f64)> {
+///     (0..600).map(|k| { let a = 0.5 * (k as f64 * 0.1 + phase); (a.cos(), a.sin()) }).collect()
+/// };
+/// let d = distance_of_paths(&circle(0.0), &circle(3.0), 0.1, 20.0, &Smoother::cubic(3));
+/// assert!(d.last().unwrap().1 < 1e-9);
+/// ```
+pub fn distance_of_paths(
+    a: &[(f64, f64)],
+    b: &[(f64, f64)],
+    h: f64,
+    period: f64,
+    smoother: &Smoother,
+) -> Vec<(f64, f64)> {
+    let mut ca = curvature(a, h, smoother);
+    let mut cb = curvature(b, h, smoother);
+    let keep = |c: &mut Vec<f64>| c.truncate(c.len().saturating_sub(smoother.half_window));
+    keep(&mut ca);
+    keep(&mut cb);
+    let window = (period / h).round() as usize;
+    distance(&ca, &cb, window)
+        .into_iter()
+        .map(|(i, d)| (i as f64 * h, d))
+        .collect()
 }
