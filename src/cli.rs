@@ -25,7 +25,7 @@ pub enum Command {
     Run {
         /// The config file.
         config: PathBuf,
-        /// Output folder (default: `run.out` of the config, else out/<config name>/).
+        /// Output folder (default: `run.out` of the config, else `out/<config name>/`).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Teacher periods to simulate (overrides `run.periods`).

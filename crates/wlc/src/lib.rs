@@ -22,7 +22,7 @@
 //!
 //! Modules, one job each: [`pathway`] (which neuron follows which), [`network`] (the
 //! right-hand side, structured and dense), [`integrate`] (Dormand–Prince 5(4) in `ln x` with
-//! dense output), [`durations`] (switch times, on-times, period), [`calibrate`] (α from target
+//! dense output), [`durations`] (switch times, on-times, period), [`calibrate`](mod@calibrate) (α from target
 //! durations), [`motifs`] (the backend trait). A new backend in one file:
 //! `examples/custom_backend.rs` in the repository.
 #![warn(missing_docs)]
