@@ -211,11 +211,13 @@ pub fn write_robot_outputs(
         )
         .as_bytes(),
     )?;
+    // D(t) ends the smoother's half-window before the data: accept the last value that close.
+    let reach = cfg.smoothing_s + 1.5 * h;
     let at = |t: f64| {
         d.iter()
             .rev()
             .find(|p| p.0 <= t + 1e-9)
-            .filter(|p| p.0 >= t - h * 1.5)
+            .filter(|p| p.0 >= t - reach)
             .map(|p| p.1)
     };
     let bbox = bounding_box(tp);
