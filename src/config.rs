@@ -39,7 +39,11 @@ struct RawBackend {
     camera_noise_m: Option<Spanned<f64>>,
     smoothing_s: Option<Spanned<f64>>,
     platform: Option<RawPlatform>,
-    motifs: Option<Spanned<Vec<Spanned<RawRobotMotif>>>>,
+    sample_rate_hz: Option<Spanned<f64>>,
+    gating: Option<Spanned<String>>,
+    crossfade_s: Option<Spanned<f64>>,
+    wav_format: Option<Spanned<String>>,
+    motifs: Option<Spanned<Vec<Spanned<RawMotif>>>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -53,11 +57,22 @@ struct RawPlatform {
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawRobotMotif {
+struct RawMotif {
     kind: Spanned<String>,
+    // robot
     speed_mps: Option<Spanned<f64>>,
     radius_m: Option<Spanned<f64>>,
     turn_rate_deg_s: Option<Spanned<f64>>,
+    // audio
+    hz: Option<Spanned<f64>>,
+    waveform: Option<Spanned<String>>,
+    harmonics: Option<Spanned<Vec<Spanned<f64>>>>,
+    f0_hz: Option<Spanned<f64>>,
+    vowel: Option<Spanned<String>>,
+    formants: Option<Spanned<Vec<Spanned<[f64; 2]>>>>,
+    decay_s: Option<Spanned<f64>>,
+    path: Option<Spanned<String>>,
+    stretch_s: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -162,6 +177,21 @@ pub struct RobotBackend {
     pub smoothing_s: f64,
 }
 
+/// The validated audio backend (`[backend] kind = "audio"`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AudioBackend {
+    /// One sound per motif, motif 1 first.
+    pub sounds: Vec<motifs_audio::Sound>,
+    /// The motif kinds as written.
+    pub motif_kinds: Vec<String>,
+    /// Argmax with crossfade, or amplitude ∝ x_j.
+    pub gating: motifs_audio::Gating,
+    /// Audio sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// WAV sample format written.
+    pub wav_format: motifs_audio::wav::SampleFormat,
+}
+
 /// The validated backend section.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Backend {
@@ -169,6 +199,8 @@ pub enum Backend {
     None,
     /// The Pioneer 3DX robot.
     Robot(Box<RobotBackend>),
+    /// Sound segments.
+    Audio(Box<AudioBackend>),
 }
 
 /// The validated run section.
@@ -565,13 +597,23 @@ fn validate_backend(src: &Source, raw: &Spanned<RawBackend>, n: usize) -> Result
     match b.kind.get_ref().as_str() {
         "none" => return Ok(Backend::None),
         "robot" => {}
+        "audio" => return validate_audio(src, raw, n),
         other => {
             return src.error(
                 b.kind.span(),
                 "backend.kind",
-                format!("{other:?} is not a backend: allowed \"robot\" or \"none\""),
+                format!("{other:?} is not a backend: allowed \"robot\", \"audio\" or \"none\""),
             );
         }
+    }
+    if let Some(key) = table_foreign_key(b, &["speed_mps", "radius_m", "turn_rate_deg_s"]) {
+        return src.error(
+            raw.span(),
+            "backend.motifs",
+            format!(
+                "{key} is not a robot motif key: allowed kind, speed_mps, radius_m, turn_rate_deg_s"
+            ),
+        );
     }
     let pos = |v: f64| v > 0.0 && v.is_finite();
     let defaults = motifs_robot::Platform::default();
@@ -773,6 +815,254 @@ fn validate_backend(src: &Source, raw: &Spanned<RawBackend>, n: usize) -> Result
             |v| v > 0.0 && v <= 60.0,
             "0 < half-window ≤ 60 s",
         )?,
+    })))
+}
+
+/// The first motif key in the table that is set but not in `allowed` (the motif table is shared
+/// by backends, so serde cannot reject another backend's keys by itself).
+fn table_foreign_key(b: &RawBackend, allowed: &[&str]) -> Option<String> {
+    let table = b.motifs.as_ref()?;
+    for (j, m) in table.get_ref().iter().enumerate() {
+        let m = m.get_ref();
+        let set = [
+            ("speed_mps", m.speed_mps.is_some()),
+            ("radius_m", m.radius_m.is_some()),
+            ("turn_rate_deg_s", m.turn_rate_deg_s.is_some()),
+            ("hz", m.hz.is_some()),
+            ("waveform", m.waveform.is_some()),
+            ("harmonics", m.harmonics.is_some()),
+            ("f0_hz", m.f0_hz.is_some()),
+            ("vowel", m.vowel.is_some()),
+            ("formants", m.formants.is_some()),
+            ("decay_s", m.decay_s.is_some()),
+            ("path", m.path.is_some()),
+            ("stretch_s", m.stretch_s.is_some()),
+        ];
+        if let Some((k, _)) = set.iter().find(|(k, on)| *on && !allowed.contains(k)) {
+            return Some(format!("backend.motifs[{j}].{k}"));
+        }
+    }
+    None
+}
+
+/// The audio motif table and settings.
+fn validate_audio(src: &Source, raw: &Spanned<RawBackend>, n: usize) -> Result<Backend> {
+    use motifs_audio::{Gating, Sound, Waveform, wav::SampleFormat};
+    let b = raw.get_ref();
+    let rate = scalar(
+        src,
+        "backend.sample_rate_hz",
+        &b.sample_rate_hz,
+        44100.0,
+        |v| (8000.0..=192000.0).contains(&v),
+        "8000 ≤ rate ≤ 192000 Hz",
+    )?;
+    let nyquist = 0.5 * rate;
+    let crossfade = scalar(
+        src,
+        "backend.crossfade_s",
+        &b.crossfade_s,
+        0.01,
+        |v| v > 0.0 && v <= 1.0,
+        "0 < crossfade ≤ 1 s",
+    )?;
+    let gating = match b.gating.as_ref().map(|g| g.get_ref().as_str()) {
+        None | Some("argmax") => Gating::Argmax {
+            crossfade_s: crossfade,
+        },
+        Some("amplitude") => Gating::Amplitude,
+        Some(other) => {
+            let span = b.gating.as_ref().map_or(raw.span(), |g| g.span());
+            return src.error(span, "backend.gating", format!("{other:?} is not a gating: allowed \"argmax\" (with crossfade_s) or \"amplitude\" (∝ x_j)"));
+        }
+    };
+    let wav_format = match b.wav_format.as_ref().map(|f| f.get_ref().as_str()) {
+        None | Some("pcm16") => SampleFormat::Pcm16,
+        Some("float32") => SampleFormat::Float32,
+        Some(other) => {
+            let span = b.wav_format.as_ref().map_or(raw.span(), |f| f.span());
+            return src.error(
+                span,
+                "backend.wav_format",
+                format!("{other:?} is not a format: allowed \"pcm16\" or \"float32\""),
+            );
+        }
+    };
+    if let Some(key) = table_foreign_key(
+        b,
+        &[
+            "hz",
+            "waveform",
+            "harmonics",
+            "f0_hz",
+            "vowel",
+            "formants",
+            "decay_s",
+            "path",
+            "stretch_s",
+        ],
+    ) {
+        return src.error(raw.span(), "backend.motifs", format!("{key} is not an audio motif key: allowed kind, hz, waveform, harmonics, f0_hz, vowel, formants, decay_s, path, stretch_s"));
+    }
+    let Some(table) = &b.motifs else {
+        return src.error(
+            raw.span(),
+            "backend.motifs",
+            format!("missing: audio needs one [[backend.motifs]] entry per motif ({n})"),
+        );
+    };
+    if table.get_ref().len() != n {
+        return src.error(
+            table.span(),
+            "backend.motifs",
+            format!(
+                "has {} entries but the order has {n} motifs (one per motif, motif 1 first)",
+                table.get_ref().len()
+            ),
+        );
+    }
+    let audible = |v: f64| v > 0.0 && v < nyquist;
+    let mut sounds = Vec::with_capacity(n);
+    let mut kinds = Vec::with_capacity(n);
+    for (j, m) in table.get_ref().iter().enumerate() {
+        let m_ref = m.get_ref();
+        let key = format!("backend.motifs[{j}]");
+        let need = |v: &Option<Spanned<f64>>, name: &str| -> Result<f64> {
+            match v {
+                Some(x) => {
+                    let val = *x.get_ref();
+                    if audible(val) {
+                        Ok(val)
+                    } else {
+                        src.error(x.span(), format!("{key}.{name}"), format!("{val} is out of range: allowed 0 < Hz < {nyquist} (half the sample rate)"))
+                    }
+                }
+                None => src.error(m.span(), format!("{key}.{name}"), "missing"),
+            }
+        };
+        let sound = match m_ref.kind.get_ref().as_str() {
+            "tone" => {
+                let hz = need(&m_ref.hz, "hz")?;
+                match &m_ref.harmonics {
+                    Some(h) => Sound::Tone {
+                        hz,
+                        partials: h.get_ref().iter().map(|v| *v.get_ref()).collect(),
+                    },
+                    None => {
+                        let waveform = match m_ref.waveform.as_ref().map(|w| w.get_ref().as_str()) {
+                            None | Some("sine") => Waveform::Sine,
+                            Some("square") => Waveform::Square,
+                            Some("saw") => Waveform::Saw,
+                            Some("triangle") => Waveform::Triangle,
+                            Some(other) => {
+                                let span = m_ref.waveform.as_ref().map_or(m.span(), |w| w.span());
+                                return src.error(span, format!("{key}.waveform"), format!("{other:?} is not a waveform: allowed sine, square, saw, triangle"));
+                            }
+                        };
+                        Sound::tone(hz, waveform, nyquist)
+                    }
+                }
+            }
+            "vowel" => {
+                let f0_hz = need(&m_ref.f0_hz, "f0_hz")?;
+                let formants = match (
+                    &m_ref.formants,
+                    m_ref.vowel.as_ref().map(|v| v.get_ref().as_str()),
+                ) {
+                    (Some(f), _) => f
+                        .get_ref()
+                        .iter()
+                        .map(|p| (p.get_ref()[0], p.get_ref()[1]))
+                        .collect(),
+                    // Peterson & Barney (1952) adult male formants F1, F2, F3 with 80–120 Hz bandwidths.
+                    (None, Some("a")) => vec![(730.0, 90.0), (1090.0, 110.0), (2440.0, 120.0)],
+                    (None, Some("e")) => vec![(530.0, 80.0), (1840.0, 100.0), (2480.0, 120.0)],
+                    (None, Some("i")) => vec![(270.0, 60.0), (2290.0, 100.0), (3010.0, 120.0)],
+                    (None, Some("o")) => vec![(570.0, 80.0), (840.0, 100.0), (2410.0, 120.0)],
+                    (None, Some("u")) => vec![(300.0, 60.0), (870.0, 100.0), (2240.0, 120.0)],
+                    (None, Some(other)) => {
+                        let span = m_ref.vowel.as_ref().map_or(m.span(), |v| v.span());
+                        return src.error(span, format!("{key}.vowel"), format!("{other:?} is not a vowel: allowed a, e, i, o, u (or give formants = [[hz, bandwidth], …])"));
+                    }
+                    (None, None) => {
+                        return src.error(
+                            m.span(),
+                            format!("{key}.vowel"),
+                            "missing: give vowel = \"a\" … or formants = [[hz, bandwidth], …]",
+                        );
+                    }
+                };
+                Sound::Vowel { f0_hz, formants }
+            }
+            "noise" => Sound::Noise {
+                decay_s: scalar(
+                    src,
+                    &format!("{key}.decay_s"),
+                    &m_ref.decay_s,
+                    0.0,
+                    |v| (0.0..=10.0).contains(&v),
+                    "0 ≤ decay ≤ 10 s (0: steady)",
+                )?,
+            },
+            "clip" => {
+                let Some(p) = &m_ref.path else {
+                    return src.error(
+                        m.span(),
+                        format!("{key}.path"),
+                        "missing: the WAV file the motif plays",
+                    );
+                };
+                let file = src
+                    .path
+                    .parent()
+                    .unwrap_or(Path::new("."))
+                    .join(p.get_ref());
+                let audio = match motifs_audio::wav::read(&file) {
+                    Ok(a) => a,
+                    Err(e) => return src.error(p.span(), format!("{key}.path"), e.to_string()),
+                };
+                let stretch_s = m_ref.stretch_s.as_ref().map(|s| *s.get_ref());
+                if let Some(s) = stretch_s.filter(|s| !(*s > 0.0 && s.is_finite())) {
+                    return src.error(
+                        m.span(),
+                        format!("{key}.stretch_s"),
+                        format!("{s} is out of range: allowed a duration > 0 s"),
+                    );
+                }
+                Sound::Clip {
+                    samples: audio.to_mono(),
+                    sample_rate: audio.sample_rate as f64,
+                    looped: stretch_s.is_none(),
+                    stretch_s: stretch_s.unwrap_or(1.0),
+                }
+            }
+            "straight" | "left" | "right" | "spin" => {
+                return src.error(
+                    m_ref.kind.span(),
+                    format!("{key}.kind"),
+                    format!(
+                        "{:?} is a robot motif: allowed for audio tone, vowel, noise, clip",
+                        m_ref.kind.get_ref()
+                    ),
+                );
+            }
+            other => {
+                return src.error(
+                    m_ref.kind.span(),
+                    format!("{key}.kind"),
+                    format!("{other:?} is not a sound: allowed tone, vowel, noise, clip"),
+                );
+            }
+        };
+        sounds.push(sound);
+        kinds.push(m_ref.kind.get_ref().clone());
+    }
+    Ok(Backend::Audio(Box::new(AudioBackend {
+        sounds,
+        motif_kinds: kinds,
+        gating,
+        sample_rate_hz: rate,
+        wav_format,
     })))
 }
 

@@ -20,6 +20,7 @@
 // `!(v > 0.0)` is deliberate throughout: unlike `v <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod audio_run;
 pub mod cli;
 pub mod config;
 pub mod error;

@@ -1,5 +1,6 @@
 //! One run of a config: the teacher, its recording, the summary and the pictures.
 
+use crate::audio_run::SynthPair;
 use crate::config::{Config, LearnerSection};
 use crate::error::Result;
 use crate::figures;
@@ -72,6 +73,9 @@ pub struct Summary {
     /// Teacher vs learner behaviour (robot backend).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub metric: Option<crate::robot_run::MetricSummary>,
+    /// Sound outputs (audio backend).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub audio: Option<crate::audio_run::AudioSummary>,
     /// Periods simulated.
     pub periods: usize,
     /// Files written beside the summary.
@@ -187,9 +191,16 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
     let mut dir = OutputDir::create(out)?;
     let robot_cfg = match &cfg.backend {
         crate::config::Backend::Robot(r) => Some(r.as_ref()),
-        crate::config::Backend::None => None,
+        _ => None,
+    };
+    let audio_cfg = match &cfg.backend {
+        crate::config::Backend::Audio(a) => Some(a.as_ref()),
+        _ => None,
     };
     let mut metric = None;
+    let mut audio = None;
+    let teacher_durations_s = teacher.durations.seconds(teacher.time_scale_s);
+    let first = cfg.teacher.order[0] - 1;
     let (rec, learned) = match &cfg.learner {
         None => {
             let rec = record(
@@ -224,14 +235,41 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
                     0,
                 )?);
             }
+            if let Some(ac) = audio_cfg {
+                let mut synths = SynthPair::new(ac);
+                let mut solver = wlc::Solver::new(
+                    teacher.network.clone(),
+                    0.0,
+                    &teacher.initial_state(),
+                    wlc::Tolerances::default(),
+                )?;
+                wlc::drive(
+                    &mut solver,
+                    &mut synths.teacher,
+                    seconds,
+                    teacher.time_scale_s,
+                )?;
+                audio = Some(crate::audio_run::write_audio_outputs(
+                    &mut dir,
+                    ac,
+                    &synths,
+                    None,
+                    &teacher_durations_s,
+                    first,
+                )?);
+            }
             (rec, None)
         }
         Some(section) => {
             let mut robots =
                 robot_cfg.map(|rc| RobotPair::new(rc, section.sample_rate_hz, section.seed));
+            let mut synths = audio_cfg.map(SynthPair::new);
             let pair = run_pair(cfg, &teacher, section, seconds, |x, y, dt| {
                 if let Some(r) = robots.as_mut() {
                     r.observe(x, y, dt);
+                }
+                if let Some(s) = synths.as_mut() {
+                    s.observe(x, y, dt);
                 }
             })?;
             let sections = learned_sections(cfg, &teacher, section, &pair);
@@ -244,6 +282,20 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
                     teacher.period_s(),
                     cfg.run.periods,
                     section.seed,
+                )?);
+            }
+            if let (Some(ac), Some(s)) = (audio_cfg, synths.as_ref()) {
+                let converged_from_s = pair
+                    .final_learner
+                    .converged_at()
+                    .map(|t| t * teacher.time_scale_s);
+                audio = Some(crate::audio_run::write_audio_outputs(
+                    &mut dir,
+                    ac,
+                    s,
+                    converged_from_s,
+                    &teacher_durations_s,
+                    first,
                 )?);
             }
             (pair.teacher.clone(), Some(sections))
@@ -291,6 +343,7 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
         rewiring,
         timing,
         metric,
+        audio,
         periods: cfg.run.periods,
         files: {
             let mut f = dir.written().to_vec();

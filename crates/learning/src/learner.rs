@@ -129,6 +129,7 @@ pub struct Learner {
     noise: NoiseFloor,
     noise_sd: f64,
     own_restarts: usize,
+    converged_at: Option<f64>,
     threshold: f64,
 }
 
@@ -186,6 +187,7 @@ impl Learner {
             noise: NoiseFloor::default(),
             noise_sd: 0.0,
             own_restarts: 0,
+            converged_at: None,
             threshold: config.criterion.threshold,
             config,
         })
@@ -250,6 +252,11 @@ impl Learner {
     /// stiff to integrate (see [`Learner::observe`]).
     pub fn own_restarts(&self) -> usize {
         self.own_restarts
+    }
+
+    /// When the learner first judged itself converged (model time), from its own estimates.
+    pub fn converged_at(&self) -> Option<f64> {
+        self.converged_at
     }
 
     /// The edge threshold used at the end of the last interval.
@@ -384,6 +391,7 @@ impl Learner {
                 .zip(&gamma)
                 .all(|(f, g)| (g - f.intercept).abs() < self.config.converged_tol);
             if converged {
+                self.converged_at.get_or_insert(t);
                 Phase::Converged
             } else {
                 Phase::Tuning

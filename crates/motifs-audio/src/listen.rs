@@ -1,0 +1,239 @@
+//! Listening: from a recording back to which motif sounds when, an activity estimate x̂(t),
+//! and a segmentation into motifs and durations.
+//!
+//! Each pitched motif is recognised by its own partials: per frame (40 ms, hop 10 ms, Hann
+//! window) the Goertzel algorithm measures the amplitude at every partial frequency, and the
+//! motif's amplitude estimate is their least-squares combination with the motif's own partial
+//! weights. For a recording that mimic rendered with amplitude ∝ x_j(t) this *is* x_j(t).
+
+use crate::synth::Sound;
+use wlc::ActivityTrace;
+
+/// Frame length and hop, s.
+pub const FRAME_S: f64 = 0.040;
+/// Hop between frames, s.
+pub const HOP_S: f64 = 0.010;
+
+/// Why a recording cannot be listened to.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ListenError {
+    /// A motif without partials (noise, clip) cannot be recognised by pitch.
+    #[error(
+        "motif {motif} is a {kind}: only tone and vowel motifs can be recognised in a recording"
+    )]
+    Unrecognisable {
+        /// 1-based motif.
+        motif: usize,
+        /// Its kind.
+        kind: &'static str,
+    },
+    /// Too short to hold a frame.
+    #[error("the recording is {seconds:.3} s long: at least {FRAME_S} s needed")]
+    TooShort {
+        /// Its length.
+        seconds: f64,
+    },
+}
+
+/// Goertzel amplitude of frequency `f` in a windowed frame.
+fn goertzel(frame: &[f64], f: f64, rate: f64) -> f64 {
+    let w = std::f64::consts::TAU * f / rate;
+    let c = 2.0 * w.cos();
+    let (mut s1, mut s2) = (0.0, 0.0);
+    for &x in frame {
+        let s0 = x + c * s1 - s2;
+        s2 = s1;
+        s1 = s0;
+    }
+    let power = s1 * s1 + s2 * s2 - c * s1 * s2;
+    power.max(0.0).sqrt()
+}
+
+/// Per-motif partials (Hz, weight) used for recognition.
+fn signatures(sounds: &[Sound], nyquist: f64) -> Result<Vec<Vec<(f64, f64)>>, ListenError> {
+    sounds
+        .iter()
+        .enumerate()
+        .map(|(j, s)| match s {
+            Sound::Tone { .. } | Sound::Vowel { .. } => Ok(s.partials_for_listening(nyquist)),
+            Sound::Noise { .. } => Err(ListenError::Unrecognisable {
+                motif: j + 1,
+                kind: "noise burst",
+            }),
+            Sound::Clip { .. } => Err(ListenError::Unrecognisable {
+                motif: j + 1,
+                kind: "clip",
+            }),
+        })
+        .collect()
+}
+
+/// The activity estimate x̂(t) of a mono recording at `rate` Hz, one value per motif per hop.
+///
+/// ```
+/// use motifs_audio::{listen::activity, Gating, Sound, Synth, Waveform};
+/// use wlc::Motifs;
+/// let sounds = vec![Sound::tone(330.0, Waveform::Sine, 8000.0), Sound::tone(440.0, Waveform::Sine, 8000.0)];
+/// let mut synth = Synth::new(sounds.clone(), Gating::Amplitude, 16000.0);
+/// for _ in 0..500 { synth.advance(&[0.7, 0.2], 0.001); }
+/// let trace = activity(synth.behaviour(), 16000.0, &sounds).unwrap();
+/// let mid = &trace.x[trace.x.len() / 2];
+/// assert!((mid[0] - 0.7).abs() < 0.02 && (mid[1] - 0.2).abs() < 0.02, "{mid:?}");
+/// ```
+///
+/// # Errors
+/// Unrecognisable motifs or a recording shorter than a frame.
+pub fn activity(
+    samples: &[f32],
+    rate: f64,
+    sounds: &[Sound],
+) -> Result<ActivityTrace, ListenError> {
+    let sig = signatures(sounds, 0.5 * rate)?;
+    let len = (FRAME_S * rate).round() as usize;
+    let hop = ((HOP_S * rate).round() as usize).max(1);
+    if samples.len() < len {
+        return Err(ListenError::TooShort {
+            seconds: samples.len() as f64 / rate,
+        });
+    }
+    let window: Vec<f64> = (0..len)
+        .map(|i| 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / len as f64).cos())
+        .collect();
+    // A unit sine through this window gives Goertzel amplitude Σw/2.
+    let unit = window.iter().sum::<f64>() / 2.0;
+    let mut trace = ActivityTrace::default();
+    let mut frame = vec![0.0; len];
+    let mut start = 0;
+    while start + len <= samples.len() {
+        for (k, f) in frame.iter_mut().enumerate() {
+            *f = samples[start + k] as f64 * window[k];
+        }
+        let x: Vec<f64> = sig
+            .iter()
+            .map(|partials| {
+                // Least squares: amplitude a with measured A_k ≈ 0.8 · a · w_k.
+                let (mut num, mut den) = (0.0, 0.0);
+                for &(f, w) in partials {
+                    num += w * goertzel(&frame, f, rate) / unit;
+                    den += w * w;
+                }
+                num / (0.8 * den.max(1e-300))
+            })
+            .collect();
+        trace.t.push((start + len / 2) as f64 / rate);
+        trace.x.push(x);
+        start += hop;
+    }
+    Ok(trace)
+}
+
+/// One motif's stretch of a recording.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment {
+    /// The motif (0-based).
+    pub motif: usize,
+    /// Start, s.
+    pub start_s: f64,
+    /// End, s.
+    pub end_s: f64,
+}
+
+/// Segment an activity estimate into motifs: the loudest motif per frame, each switch dated
+/// between frames where the two motifs' amplitudes cross (linear interpolation: sub-hop
+/// precision), runs shorter than `min_s` merged into their neighbours (clicks, noise), and
+/// silent frames (all below `floor`) attached to the running motif.
+pub fn segments(trace: &ActivityTrace, floor: f64, min_s: f64) -> Vec<Segment> {
+    let mut segs: Vec<Segment> = Vec::new();
+    for (k, x) in trace.x.iter().enumerate() {
+        let t = trace.t[k];
+        let w = wlc::argmax(x);
+        if x[w] < floor {
+            if let Some(s) = segs.last_mut() {
+                s.end_s = t;
+            }
+            continue;
+        }
+        match segs.last_mut() {
+            Some(s) if s.motif == w => s.end_s = t,
+            Some(s) => {
+                let m = s.motif;
+                let (da, db) = (trace.x[k - 1][w] - trace.x[k - 1][m], x[w] - x[m]);
+                let tc = if da < 0.0 && db > da {
+                    trace.t[k - 1] + (t - trace.t[k - 1]) * (-da) / (db - da)
+                } else {
+                    t
+                };
+                s.end_s = tc;
+                segs.push(Segment {
+                    motif: w,
+                    start_s: tc,
+                    end_s: t,
+                });
+            }
+            None => segs.push(Segment {
+                motif: w,
+                start_s: t,
+                end_s: t,
+            }),
+        }
+    }
+    // Merge short runs into the previous segment, then fuse equal neighbours.
+    let mut out: Vec<Segment> = Vec::new();
+    for s in segs {
+        match out.last_mut() {
+            Some(prev) if s.end_s - s.start_s < min_s || prev.motif == s.motif => {
+                prev.end_s = s.end_s
+            }
+            _ => out.push(s),
+        }
+    }
+    out
+}
+
+/// The cycle and the mean duration of each motif over the complete cycles of a segmentation
+/// (the first and last segments, cut by the recording's ends, are ignored).
+/// Returns `(order (0-based, starting at the first complete segment), durations per motif)`.
+pub fn rhythm(segs: &[Segment], n: usize) -> Option<(Vec<usize>, Vec<f64>)> {
+    if segs.len() < n + 2 {
+        return None;
+    }
+    let inner = &segs[1..segs.len() - 1];
+    let mut order = Vec::new();
+    for s in inner {
+        if order.contains(&s.motif) {
+            break;
+        }
+        order.push(s.motif);
+    }
+    if order.len() != n {
+        return None;
+    }
+    let mut total = vec![0.0; n];
+    let mut count = vec![0usize; n];
+    for s in inner {
+        total[s.motif] += s.end_s - s.start_s;
+        count[s.motif] += 1;
+    }
+    if count.contains(&0) {
+        return None;
+    }
+    Some((
+        order,
+        total
+            .iter()
+            .zip(&count)
+            .map(|(t, &c)| t / c as f64)
+            .collect(),
+    ))
+}
+
+/// The share of frames in which the loudest motif is between 15 % and 85 % of full scale:
+/// WLC activity glides between motifs (several % of the time), abrupt switches do not (< 1 %).
+pub fn transition_fraction(trace: &ActivityTrace) -> f64 {
+    let mid = trace.x.iter().filter(|x| {
+        let m = x.iter().cloned().fold(0.0, f64::max);
+        m > 0.15 && m < 0.85
+    });
+    mid.count() as f64 / trace.x.len().max(1) as f64
+}

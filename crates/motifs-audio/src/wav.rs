@@ -1,0 +1,184 @@
+//! WAV files in and out (hound): 16-bit PCM or 32-bit float, mono or stereo.
+
+use std::path::Path;
+
+/// Everything that can go wrong with a WAV file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum WavError {
+    /// Not a readable WAV file (missing, truncated, not RIFF/WAVE, …).
+    #[error("{path}: not a readable WAV file: {source}")]
+    Read {
+        /// The file.
+        path: String,
+        /// The decoder's reason.
+        source: hound::Error,
+    },
+    /// A format this project does not read.
+    #[error(
+        "{path}: unsupported WAV format ({format}); allowed: 16-bit PCM or 32-bit float, 1 or 2 channels"
+    )]
+    Unsupported {
+        /// The file.
+        path: String,
+        /// What it is.
+        format: String,
+    },
+    /// Writing failed.
+    #[error("{path}: cannot write WAV: {source}")]
+    Write {
+        /// The file.
+        path: String,
+        /// Why.
+        source: hound::Error,
+    },
+}
+
+/// Sample format of a written file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SampleFormat {
+    /// 16-bit integer PCM.
+    Pcm16,
+    /// 32-bit IEEE float.
+    Float32,
+}
+
+/// Audio in memory: interleaved samples in [-1, 1].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Audio {
+    /// Samples per second.
+    pub sample_rate: u32,
+    /// 1 or 2.
+    pub channels: u16,
+    /// Interleaved samples.
+    pub samples: Vec<f32>,
+}
+
+impl Audio {
+    /// Mono audio.
+    pub fn mono(sample_rate: u32, samples: Vec<f32>) -> Self {
+        Self {
+            sample_rate,
+            channels: 1,
+            samples,
+        }
+    }
+
+    /// The channels mixed down to mono.
+    pub fn to_mono(&self) -> Vec<f32> {
+        let c = self.channels.max(1) as usize;
+        self.samples
+            .chunks(c)
+            .map(|f| f.iter().sum::<f32>() / c as f32)
+            .collect()
+    }
+
+    /// Duration, s.
+    pub fn duration_s(&self) -> f64 {
+        self.samples.len() as f64 / self.channels.max(1) as f64 / self.sample_rate as f64
+    }
+}
+
+/// Encode `audio` as WAV bytes.
+///
+/// ```
+/// use motifs_audio::wav::{Audio, SampleFormat, encode, decode};
+/// let a = Audio::mono(8000, vec![0.0, 0.5, -0.5, 0.25]);
+/// for f in [SampleFormat::Pcm16, SampleFormat::Float32] {
+///     let back = decode(&encode(&a, f).unwrap(), "mem").unwrap();
+///     assert_eq!((back.sample_rate, back.channels, back.samples.len()), (8000, 1, 4));
+///     assert!((back.samples[1] - 0.5).abs() < 1e-4);
+/// }
+/// ```
+///
+/// # Errors
+/// An encoder failure.
+pub fn encode(audio: &Audio, format: SampleFormat) -> Result<Vec<u8>, WavError> {
+    let spec = hound::WavSpec {
+        channels: audio.channels,
+        sample_rate: audio.sample_rate,
+        bits_per_sample: match format {
+            SampleFormat::Pcm16 => 16,
+            SampleFormat::Float32 => 32,
+        },
+        sample_format: match format {
+            SampleFormat::Pcm16 => hound::SampleFormat::Int,
+            SampleFormat::Float32 => hound::SampleFormat::Float,
+        },
+    };
+    let fail = |source| WavError::Write {
+        path: "memory".into(),
+        source,
+    };
+    let mut buf = std::io::Cursor::new(Vec::new());
+    {
+        let mut w = hound::WavWriter::new(&mut buf, spec).map_err(fail)?;
+        for &s in &audio.samples {
+            match format {
+                SampleFormat::Pcm16 => w
+                    .write_sample((s.clamp(-1.0, 1.0) * 32767.0).round() as i16)
+                    .map_err(fail)?,
+                SampleFormat::Float32 => w.write_sample(s).map_err(fail)?,
+            }
+        }
+        w.finalize().map_err(fail)?;
+    }
+    Ok(buf.into_inner())
+}
+
+/// Decode WAV bytes; `name` is used in messages.
+///
+/// # Errors
+/// Malformed data or an unsupported format.
+pub fn decode(bytes: &[u8], name: &str) -> Result<Audio, WavError> {
+    let reader =
+        hound::WavReader::new(std::io::Cursor::new(bytes)).map_err(|source| WavError::Read {
+            path: name.into(),
+            source,
+        })?;
+    let spec = reader.spec();
+    let unsupported = || WavError::Unsupported {
+        path: name.into(),
+        format: format!(
+            "{} channels, {}-bit {:?}",
+            spec.channels, spec.bits_per_sample, spec.sample_format
+        ),
+    };
+    if !(1..=2).contains(&spec.channels) {
+        return Err(unsupported());
+    }
+    let read_err = |source| WavError::Read {
+        path: name.into(),
+        source,
+    };
+    let samples: Vec<f32> = match (spec.sample_format, spec.bits_per_sample) {
+        (hound::SampleFormat::Int, 16) => reader
+            .into_samples::<i16>()
+            .map(|s| s.map(|v| v as f32 / 32768.0))
+            .collect::<Result<_, _>>()
+            .map_err(read_err)?,
+        (hound::SampleFormat::Float, 32) => reader
+            .into_samples::<f32>()
+            .collect::<Result<_, _>>()
+            .map_err(read_err)?,
+        _ => return Err(unsupported()),
+    };
+    Ok(Audio {
+        sample_rate: spec.sample_rate,
+        channels: spec.channels,
+        samples,
+    })
+}
+
+/// Read a WAV file.
+///
+/// # Errors
+/// As [`decode`], or the file cannot be read.
+pub fn read(path: &Path) -> Result<Audio, WavError> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| WavError::Read {
+        path: name.clone(),
+        source: hound::Error::IoError(e),
+    })?;
+    decode(&bytes, &name)
+}
