@@ -96,9 +96,10 @@ struct RawNetwork {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawTeacher {
-    order: Spanned<Vec<Spanned<i64>>>,
+    order: Option<Spanned<Vec<Spanned<i64>>>>,
     alpha: Option<Spanned<Vec<Spanned<f64>>>>,
     durations_s: Option<Spanned<Vec<Spanned<f64>>>>,
+    recording: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -235,6 +236,8 @@ pub struct Config {
     pub run: RunConfig,
     /// The motif backend.
     pub backend: Backend,
+    /// What was heard in `teacher.recording`, when the teacher is a recording.
+    pub recording: Option<crate::recording::Heard>,
 }
 
 /// Turns byte offsets into line/column and builds located errors.
@@ -333,16 +336,59 @@ impl Config {
                 (epsilon, scale)
             }
         };
-        let teacher = validate_teacher(&src, &raw.teacher)?;
+        let (teacher, backend, recording) = match &raw.teacher.get_ref().recording {
+            None => {
+                let teacher = validate_teacher(&src, &raw.teacher)?;
+                let backend = match &raw.backend {
+                    None => Backend::None,
+                    Some(b) => validate_backend(&src, b, teacher.order.len())?,
+                };
+                (teacher, backend, None)
+            }
+            Some(rec) => {
+                let t = raw.teacher.get_ref();
+                for (key, set) in [
+                    ("teacher.order", t.order.is_some()),
+                    ("teacher.alpha", t.alpha.is_some()),
+                    ("teacher.durations_s", t.durations_s.is_some()),
+                ] {
+                    if set {
+                        return src.error(rec.span(), key, "not allowed with teacher.recording: the order and durations are heard from the recording");
+                    }
+                }
+                let Some(b) = &raw.backend else {
+                    return src.error(rec.span(), "backend", "teacher.recording needs [backend] kind = \"audio\" with the motif sounds to listen for");
+                };
+                let n = b.get_ref().motifs.as_ref().map_or(0, |m| m.get_ref().len());
+                let backend = validate_backend(&src, b, n)?;
+                let Backend::Audio(audio) = &backend else {
+                    return src.error(
+                        b.span(),
+                        "backend.kind",
+                        "teacher.recording needs kind = \"audio\"",
+                    );
+                };
+                let file = path.parent().unwrap_or(Path::new(".")).join(rec.get_ref());
+                let heard = crate::recording::listen(&file, audio).map_err(|message| {
+                    MimicError::Config {
+                        location: src.locate(rec.span().start),
+                        key: "teacher.recording".into(),
+                        message,
+                    }
+                })?;
+                (heard.teacher.clone(), backend, Some(heard))
+            }
+        };
         let learner = match &raw.learner {
-            Some(l) => Some(validate_learner(&src, l, teacher.order.len())?),
+            Some(l) => Some(validate_learner(
+                &src,
+                l,
+                teacher.order.len(),
+                recording.is_some(),
+            )?),
             None => None,
         };
         let run = validate_run(&src, raw.run.as_ref())?;
-        let backend = match &raw.backend {
-            None => Backend::None,
-            Some(b) => validate_backend(&src, b, teacher.order.len())?,
-        };
         let name = path
             .file_stem()
             .map_or_else(|| "run".to_string(), |s| s.to_string_lossy().into_owned());
@@ -356,6 +402,7 @@ impl Config {
             learner,
             run,
             backend,
+            recording,
         })
     }
 
@@ -404,7 +451,10 @@ fn validate_order(
 
 fn validate_teacher(src: &Source, raw: &Spanned<RawTeacher>) -> Result<TeacherConfig> {
     let t = raw.get_ref();
-    let (order, pathway) = validate_order(src, "teacher.order", &t.order)?;
+    let Some(order_raw) = &t.order else {
+        return src.error(raw.span(), "teacher.order", "missing: the motif cycle, e.g. order = [1, 3, 2] (or give recording = \"file.wav\" instead)");
+    };
+    let (order, pathway) = validate_order(src, "teacher.order", order_raw)?;
     let n = order.len();
     let rhythm = match (&t.alpha, &t.durations_s) {
         (Some(_), Some(d)) => {
@@ -476,7 +526,12 @@ fn check_list(
     Ok(values.iter().map(|v| *v.get_ref()).collect())
 }
 
-fn validate_learner(src: &Source, raw: &Spanned<RawLearner>, n: usize) -> Result<LearnerSection> {
+fn validate_learner(
+    src: &Source,
+    raw: &Spanned<RawLearner>,
+    n: usize,
+    from_recording: bool,
+) -> Result<LearnerSection> {
     let l = raw.get_ref();
     let seed = match &l.seed {
         None => 0,
@@ -517,17 +572,29 @@ fn validate_learner(src: &Source, raw: &Spanned<RawLearner>, n: usize) -> Result
             Some(order)
         }
     };
-    if let Some(obs) = &l.observe
-        && obs.get_ref() != "state"
-    {
-        return src.error(
-            obs.span(),
-            "learner.observe",
-            format!(
-                "{:?} is not available: allowed \"state\" (the teacher's activity x(t))",
-                obs.get_ref()
-            ),
-        );
+    let observe = l.observe.as_ref().map(|o| o.get_ref().as_str());
+    match (observe, from_recording) {
+        (None | Some("state"), false) | (None | Some("recording"), true) => {}
+        (Some("recording"), false) => {
+            let span = l.observe.as_ref().map_or(raw.span(), |o| o.span());
+            return src.error(
+                span,
+                "learner.observe",
+                "\"recording\" needs teacher.recording = \"file.wav\"",
+            );
+        }
+        (Some("state"), true) => {
+            let span = l.observe.as_ref().map_or(raw.span(), |o| o.span());
+            return src.error(
+                span,
+                "learner.observe",
+                "a recorded teacher has no state to observe: allowed \"recording\"",
+            );
+        }
+        (Some(other), _) => {
+            let span = l.observe.as_ref().map_or(raw.span(), |o| o.span());
+            return src.error(span, "learner.observe", format!("{other:?} is not available: allowed \"state\" (the teacher's activity x(t)) or \"recording\""));
+        }
     }
     let sample_rate_hz = match &l.sample_rate_hz {
         None => DEFAULT_LEARNER_RATE_HZ,

@@ -29,6 +29,7 @@ pub mod metrics;
 pub mod output;
 pub mod pair;
 pub mod plot;
+pub mod recording;
 pub mod robot_run;
 pub mod session;
 pub mod sweep;

@@ -45,7 +45,8 @@ pub fn normal(rng: &mut ChaCha8Rng) -> f64 {
 
 /// Run the pair for `seconds`; `on_sample(x, y, dt)` sees every observation (true teacher
 /// activity, the learner's own activity, the sample spacing in seconds) — the hook of the
-/// motif backends.
+/// motif backends. With `recorded`, the learner observes that activity estimate (one frame per
+/// listener hop) instead of the teacher network.
 ///
 /// # Errors
 /// A network or learner failure.
@@ -54,6 +55,7 @@ pub fn run_pair(
     teacher: &Teacher,
     section: &LearnerSection,
     seconds: f64,
+    recorded: Option<&wlc::ActivityTrace>,
     mut on_sample: impl FnMut(&[f64], &[f64], f64),
 ) -> Result<PairRecording> {
     let n = teacher.network.len();
@@ -69,9 +71,14 @@ pub fn run_pair(
     let mut solver = Solver::new(teacher.network.clone(), 0.0, &x0, Tolerances::default())?;
     let mut tracker = SwitchTracker::new(&x0);
     let mut rng = ChaCha8Rng::seed_from_u64(section.seed.wrapping_add(0x9E37_79B9));
-    let rate = section.sample_rate_hz;
+    // A recorded teacher is observed frame by frame at the listener's hop instead.
+    let rate = recorded.map_or(section.sample_rate_hz, |_| {
+        1.0 / motifs_audio::listen::HOP_S
+    });
     let thin = ((rate / cfg.run.sample_rate_hz).round() as usize).max(1);
-    let samples = (seconds * rate).round() as usize;
+    let samples = recorded.map_or((seconds * rate).round() as usize, |tr| {
+        tr.x.len().saturating_sub(1)
+    });
     let mut rec = PairRecording {
         teacher: Recording {
             first_winner: tracker.winner(),
@@ -99,11 +106,15 @@ pub fn run_pair(
     for k in 0..=samples {
         let t_s = k as f64 / rate;
         let t = t_s / scale;
-        while solver.t() < t {
-            solver.step()?;
-            tracker.scan(&solver, &mut rec.teacher.switches);
+        if let Some(tr) = recorded {
+            x.copy_from_slice(&tr.x[k]);
+        } else {
+            while solver.t() < t {
+                solver.step()?;
+                tracker.scan(&solver, &mut rec.teacher.switches);
+            }
+            solver.dense_x(t, &mut x);
         }
-        solver.dense_x(t, &mut x);
         for (o, &v) in obs.iter_mut().zip(&x) {
             *o = if section.noise > 0.0 {
                 v + section.noise * normal(&mut rng)

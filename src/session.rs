@@ -73,6 +73,9 @@ pub struct Summary {
     /// Teacher vs learner behaviour (robot backend).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub metric: Option<crate::robot_run::MetricSummary>,
+    /// What was heard in `teacher.recording`, and which way the learner learned from it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recording: Option<crate::recording::RecordingSummary>,
     /// Sound outputs (audio backend).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub audio: Option<crate::audio_run::AudioSummary>,
@@ -264,7 +267,12 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
             let mut robots =
                 robot_cfg.map(|rc| RobotPair::new(rc, section.sample_rate_hz, section.seed));
             let mut synths = audio_cfg.map(SynthPair::new);
-            let pair = run_pair(cfg, &teacher, section, seconds, |x, y, dt| {
+            let recorded = cfg
+                .recording
+                .as_ref()
+                .filter(|h| h.listening == crate::recording::Listening::Activity)
+                .map(|h| &h.trace);
+            let pair = run_pair(cfg, &teacher, section, seconds, recorded, |x, y, dt| {
                 if let Some(r) = robots.as_mut() {
                     r.observe(x, y, dt);
                 }
@@ -343,6 +351,10 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
         rewiring,
         timing,
         metric,
+        recording: cfg
+            .recording
+            .as_ref()
+            .map(crate::recording::RecordingSummary::of),
         audio,
         periods: cfg.run.periods,
         files: {

@@ -1,16 +1,18 @@
 //! Listening: from a recording back to which motif sounds when, an activity estimate x̂(t),
 //! and a segmentation into motifs and durations.
 //!
-//! Each pitched motif is recognised by its own partials: per frame (40 ms, hop 10 ms, Hann
-//! window) the Goertzel algorithm measures the amplitude at every partial frequency, and the
-//! motif's amplitude estimate is their least-squares combination with the motif's own partial
-//! weights. For a recording that mimic rendered with amplitude ∝ x_j(t) this *is* x_j(t).
+//! Each pitched motif is recognised by its own partials: per frame (100 ms, hop 10 ms) the
+//! Goertzel algorithm measures the amplitude at every partial frequency, and the motif's
+//! amplitude estimate is their least-squares combination with the motif's own partial
+//! weights. The window is a 4-term Blackman–Harris (side lobes below −92 dB), so a loud motif
+//! leaks almost nothing into another's estimate: the quiet neurons of a WLC network sit at
+//! x ~ ε and must not be buried. For a recording that mimic rendered with amplitude ∝ x_j(t) this *is* x_j(t).
 
 use crate::synth::Sound;
 use wlc::ActivityTrace;
 
 /// Frame length and hop, s.
-pub const FRAME_S: f64 = 0.040;
+pub const FRAME_S: f64 = 0.100;
 /// Hop between frames, s.
 pub const HOP_S: f64 = 0.010;
 
@@ -98,7 +100,11 @@ pub fn activity(
         });
     }
     let window: Vec<f64> = (0..len)
-        .map(|i| 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / len as f64).cos())
+        .map(|i| {
+            // 4-term Blackman–Harris: side lobes below −92 dB.
+            let a = std::f64::consts::TAU * i as f64 / len as f64;
+            0.35875 - 0.48829 * a.cos() + 0.14128 * (2.0 * a).cos() - 0.01168 * (3.0 * a).cos()
+        })
         .collect();
     // A unit sine through this window gives Goertzel amplitude Σw/2.
     let unit = window.iter().sum::<f64>() / 2.0;
@@ -228,12 +234,38 @@ pub fn rhythm(segs: &[Segment], n: usize) -> Option<(Vec<usize>, Vec<f64>)> {
     ))
 }
 
-/// The share of frames in which the loudest motif is between 15 % and 85 % of full scale:
-/// WLC activity glides between motifs (several % of the time), abrupt switches do not (< 1 %).
-pub fn transition_fraction(trace: &ActivityTrace) -> f64 {
-    let mid = trace.x.iter().filter(|x| {
-        let m = x.iter().cloned().fold(0.0, f64::max);
-        m > 0.15 && m < 0.85
-    });
-    mid.count() as f64 / trace.x.len().max(1) as f64
+/// How long the recording takes to glide from one motif to the next: the median length (s) of
+/// the runs of frames in which the loudest motif is between 15 % and 85 % of its typical
+/// on-level (the median loudest estimate, so the volume does not matter). An abrupt switch
+/// glides for about one analysis frame ([`FRAME_S`]); a WLC network, rendered with amplitude
+/// ∝ x_j, for as long as its transitions take.
+pub fn median_glide_s(trace: &ActivityTrace) -> f64 {
+    let peaks: Vec<f64> = trace
+        .x
+        .iter()
+        .map(|x| x.iter().cloned().fold(0.0, f64::max))
+        .collect();
+    if peaks.is_empty() {
+        return 0.0;
+    }
+    let mut sorted = peaks.clone();
+    let mid = sorted.len() / 2;
+    let (_, level, _) = sorted.select_nth_unstable_by(mid, f64::total_cmp);
+    let level = level.max(1e-12);
+    let mut runs = Vec::new();
+    let mut run = 0usize;
+    for m in &peaks {
+        if *m > 0.15 * level && *m < 0.85 * level {
+            run += 1;
+        } else if run > 0 {
+            runs.push(run);
+            run = 0;
+        }
+    }
+    if runs.is_empty() {
+        return 0.0;
+    }
+    let mid = runs.len() / 2;
+    let (_, r, _) = runs.select_nth_unstable(mid);
+    *r as f64 * HOP_S
 }

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Learning from a recording that mimic did not make: sox (an independent program) plays six
+# sine tones at the melody's pitches in the order 1 → 4 → 2 → 6 → 3 → 5 with abrupt switches,
+# at 22.05 kHz with a little white noise; mimic must hear the order and the durations (≤ 5 %).
+# Usage: tests/sox_recording.sh [OUTPUT.wav]  (installs sox with apt-get when it is missing)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if ! command -v sox >/dev/null 2>&1; then
+  apt-get update -qq && apt-get install -y -qq sox >/dev/null
+fi
+out=${1:-}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+hz=(261.63 329.63 392.00 440.00 523.25 587.33)     # motif 1..6
+dur=(0.40 0.20 0.30 0.20 0.60 0.30)                # seconds, per motif
+order=(1 4 2 6 3 5)
+files=()
+k=0
+for cycle in 1 2 3 4 5 6; do
+  for m in "${order[@]}"; do
+    f="$work/seg$k.wav"
+    sox -n -r 22050 -b 16 -c 1 "$f" synth "${dur[$((m-1))]}" sine "${hz[$((m-1))]}" vol 0.6
+    files+=("$f")
+    k=$((k+1))
+  done
+done
+sox "${files[@]}" "$work/tones.wav"
+len=$(sox --i -D "$work/tones.wav")
+sox -n -r 22050 -b 16 -c 1 "$work/noise.wav" synth "$len" whitenoise vol 0.02
+sox -m "$work/tones.wav" "$work/noise.wav" "$work/recording.wav"
+if [ -n "$out" ]; then
+  cp "$work/recording.wav" "$out"
+  exit 0
+fi
+cfg="$work/from-sox.toml"
+sed "s|^recording = .*|recording = \"$work/recording.wav\"|" configs/audio-from-recording.toml > "$cfg"
+cargo run --quiet --release -- run "$cfg" --out "$work/out" --quiet
+python3 - "$work/out/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+want = {1: 0.40, 2: 0.20, 3: 0.30, 4: 0.20, 5: 0.60, 6: 0.30}
+r = s["recording"]
+assert r["listening"] == "segmentation", r["why"]
+order = s["learner"]["order"]
+assert order == [1, 4, 2, 6, 3, 5], order
+errs = [abs(d - want[j + 1]) / want[j + 1] for j, d in enumerate(s["learner"]["durations_s"])]
+assert max(errs) < 0.05, errs
+print(f"sox recording: order {order}, durations within {100 * max(errs):.2f} %, heard as {r['listening']} ({r['why']})")
+print("1 passed, 0 failed")
+PY
