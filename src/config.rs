@@ -929,7 +929,7 @@ fn validate_audio(src: &Source, raw: &Spanned<RawBackend>, n: usize) -> Result<B
         src,
         "backend.crossfade_s",
         &b.crossfade_s,
-        0.01,
+        0.04,
         |v| v > 0.0 && v <= 1.0,
         "0 < crossfade ≤ 1 s",
     )?;

@@ -4,6 +4,9 @@
 //! multiplied by `e^{iω/fs}` per sample, renormalised every block), so a sample costs a few
 //! multiplications per partial instead of a `sin` call, and only audible motifs are computed.
 
+/// Relative amplitude below which a partial is left out (−50 dB).
+pub const PARTIAL_FLOOR: f64 = 3.16e-3;
+
 /// Waveform of a tone, as band-limited partials (no aliasing up to the Nyquist frequency).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Waveform {
@@ -121,15 +124,19 @@ impl Sound {
             _ => Vec::new(),
         };
         let total: f64 = raw.iter().map(|p| p.1.abs()).sum::<f64>().max(1e-12);
-        raw.into_iter().map(|(f, a)| (f, a / total)).collect()
+        // Partials 50 dB below the whole are inaudible beside it and cost as much as the loudest.
+        raw.into_iter()
+            .map(|(f, a)| (f, a / total))
+            .filter(|&(_, a)| a.abs() >= PARTIAL_FLOOR)
+            .collect()
     }
 }
 
 /// How activity becomes loudness.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Gating {
-    /// Only the most active motif sounds (paper eq. 24), switching with a linear crossfade of
-    /// this many seconds, so switches do not click.
+    /// Only the most active motif sounds (paper eq. 24), switching with a smoothstep crossfade
+    /// of this many seconds, so switches do not click.
     Argmax {
         /// Crossfade length, s.
         crossfade_s: f64,
@@ -153,6 +160,7 @@ struct Rotor {
 struct Voice {
     rotors: Vec<Rotor>,
     gain: f64,
+    ramp: f64,
     since_onset: f64,
     clip_pos: f64,
 }
@@ -202,6 +210,7 @@ impl Synth {
                     })
                     .collect(),
                 gain: 0.0,
+                ramp: 0.0,
                 since_onset: 0.0,
                 clip_pos: 0.0,
             })
@@ -233,16 +242,31 @@ impl Synth {
             Gating::Amplitude => 1.0,
         };
         let out_rate = self.sample_rate;
+        // Only voices that sound (or fade) in this block are computed sample by sample.
+        let active: Vec<usize> = (0..self.voices.len())
+            .filter(|&j| match self.gating {
+                Gating::Amplitude => from[j] != 0.0 || to[j] != 0.0,
+                Gating::Argmax { .. } => to[j] > 0.0 || self.voices[j].ramp > 0.0,
+            })
+            .collect();
+        for v in &mut self.voices {
+            v.since_onset += dt * count as f64;
+        }
         for s in 0..count {
             let frac = (s + 1) as f64 / count as f64;
             let mut out = 0.0;
-            for (j, (sound, v)) in self.sounds.iter().zip(self.voices.iter_mut()).enumerate() {
+            for &j in &active {
+                let (sound, v) = (&self.sounds[j], &mut self.voices[j]);
                 let target = from[j] + (to[j] - from[j]) * frac;
                 v.gain = match self.gating {
                     Gating::Amplitude => target,
-                    Gating::Argmax { .. } => v.gain + (target - v.gain).clamp(-fade, fade),
+                    Gating::Argmax { .. } => {
+                        // A smoothstep crossfade: the gain's slope vanishes at both ends, so a
+                        // fading tone never adds a step on top of its own steepest one.
+                        v.ramp += (target - v.ramp).clamp(-fade, fade);
+                        v.ramp * v.ramp * (3.0 - 2.0 * v.ramp)
+                    }
                 };
-                v.since_onset += dt;
                 if v.gain.abs() < 1e-9 {
                     continue;
                 }
@@ -259,7 +283,7 @@ impl Synth {
                     }
                     Sound::Noise { decay_s } => {
                         let env = if *decay_s > 0.0 {
-                            (-v.since_onset / decay_s).exp()
+                            (-(v.since_onset - dt * (count - 1 - s) as f64) / decay_s).exp()
                         } else {
                             1.0
                         };
