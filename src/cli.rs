@@ -79,6 +79,14 @@ pub enum Command {
         #[arg(long = "time-scale", allow_hyphen_values = true)]
         time_scale: Option<f64>,
     },
+    /// Run an audio config, then play the teacher's and the learner's sound (feature `playback`).
+    ///
+    /// Example: mimic play configs/audio-melody.toml
+    #[cfg(feature = "playback")]
+    Play {
+        /// The config file (with `[backend] kind = "audio"`).
+        config: PathBuf,
+    },
     /// Learn many random teachers in parallel: iterations (Theorem 3) and timing (Theorem 1).
     ///
     /// Example: mimic sweep --n 3,6,13 --count 200 --seed 1 --out sweep.csv
@@ -307,6 +315,35 @@ fn sweep_command(
     Ok(())
 }
 
+#[cfg(feature = "playback")]
+fn play_command(path: &std::path::Path) -> Result<()> {
+    let cfg = crate::config::Config::load(path)?;
+    if !matches!(cfg.backend, crate::config::Backend::Audio(_)) {
+        return Err(MimicError::Flag {
+            flag: "play",
+            message: format!(
+                "{} has no [backend] kind = \"audio\": nothing to play",
+                path.display()
+            ),
+        });
+    }
+    let folder = crate::session::output_folder(&cfg, None);
+    crate::session::run(&cfg, &folder)?;
+    for name in ["teacher.wav", "learner.wav"] {
+        let file = folder.join(name);
+        if !file.exists() {
+            continue;
+        }
+        let audio = motifs_audio::wav::read(&file).map_err(|e| MimicError::Flag {
+            flag: "play",
+            message: e.to_string(),
+        })?;
+        println!("playing {} ({:.1} s)", file.display(), audio.duration_s());
+        crate::playback::play(&audio.to_mono(), audio.sample_rate)?;
+    }
+    Ok(())
+}
+
 /// Run the CLI; returns the process exit status.
 pub fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
@@ -335,6 +372,8 @@ pub fn main() -> std::process::ExitCode {
             time_scale,
         } => calibrate_json(&order, &durations, epsilon, time_scale)
             .map(|v| println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())),
+        #[cfg(feature = "playback")]
+        Command::Play { config } => play_command(&config),
         Command::Sweep {
             n,
             count,

@@ -28,6 +28,8 @@ pub mod figures;
 pub mod metrics;
 pub mod output;
 pub mod pair;
+#[cfg(feature = "playback")]
+pub mod playback;
 pub mod plot;
 pub mod recording;
 pub mod robot_run;

@@ -449,3 +449,146 @@ fn bad_robot_configs_exit_2() {
         assert!(stderr(&o).contains(want), "want {want}\ngot {}", stderr(&o));
     }
 }
+
+#[test]
+fn audio_melody_copies_order_and_rhythm_and_writes_wavs() {
+    let out = temp_dir("melody");
+    let o = mimic(&[
+        "run",
+        "configs/audio-melody.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["learner"]["order"], serde_json::json!([1, 4, 2, 6, 3, 5]));
+    let errs: Vec<f64> = serde_json::from_value(s["learner"]["duration_errors"].clone()).unwrap();
+    assert!(errs.iter().all(|e| e.abs() < 0.01), "{errs:?}");
+    // Heard back from learner_converged.wav itself, not from the network.
+    let a = &s["audio"];
+    assert_eq!(
+        a["learner_converged_order"],
+        serde_json::json!([1, 4, 2, 6, 3, 5])
+    );
+    let heard: Vec<f64> =
+        serde_json::from_value(a["learner_converged_duration_errors"].clone()).unwrap();
+    assert!(heard.iter().all(|e| e.abs() < 0.01), "{heard:?}");
+    for f in [
+        "teacher.wav",
+        "learner.wav",
+        "learner_converged.wav",
+        "spectrogram.svg",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let wav = motifs_audio::wav::read(&out.join("teacher.wav")).unwrap();
+    assert_eq!((wav.sample_rate, wav.channels), (44100, 1));
+}
+
+#[test]
+fn audio_from_a_shipped_sox_recording_learns_order_and_durations() {
+    let out = temp_dir("fromrec");
+    let o = mimic(&[
+        "run",
+        "configs/audio-from-recording.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--periods",
+        "12",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["recording"]["listening"], "segmentation");
+    assert_eq!(s["learner"]["order"], serde_json::json!([1, 4, 2, 6, 3, 5]));
+    let want = [0.40, 0.20, 0.30, 0.20, 0.60, 0.30];
+    let got: Vec<f64> = serde_json::from_value(s["learner"]["durations_s"].clone()).unwrap();
+    for (g, w) in got.iter().zip(want) {
+        assert!(((g - w) / w).abs() < 0.05, "{got:?}");
+    }
+    assert!(s["recording"]["segments"].as_array().unwrap().len() >= 30);
+}
+
+#[test]
+fn audio_syllables_run() {
+    let out = temp_dir("syll");
+    let o = mimic(&[
+        "run",
+        "configs/audio-syllables.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        summary(&out)["learner"]["order"],
+        serde_json::json!([1, 4, 3, 2, 5])
+    );
+}
+
+#[test]
+fn bad_audio_configs_exit_2() {
+    let dir = temp_dir("badaudio");
+    let base =
+        "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[backend]\nkind = \"audio\"\n";
+    let tone = |hz: &str| format!("[[backend.motifs]]\nkind = \"tone\"\nhz = {hz}\n");
+    let cases = [
+        (
+            format!(
+                "{base}{}{}{}",
+                tone("440.0"),
+                tone("330.0"),
+                tone("30000.0")
+            ),
+            "backend.motifs[2].hz: 30000 is out of range",
+        ),
+        (
+            format!(
+                "{base}{}{}[[backend.motifs]]\nkind = \"vowel\"\nf0_hz = 100.0\nvowel = \"y\"\n",
+                tone("440.0"),
+                tone("330.0")
+            ),
+            "\"y\" is not a vowel",
+        ),
+        (
+            format!(
+                "{base}{}{}[[backend.motifs]]\nkind = \"tone\"\nhz = 100.0\nspeed_mps = 0.1\n",
+                tone("440.0"),
+                tone("330.0")
+            ),
+            "backend.motifs[2].speed_mps is not an audio motif key",
+        ),
+        (
+            format!(
+                "{base}{}{}[[backend.motifs]]\nkind = \"clip\"\npath = \"missing.wav\"\n",
+                tone("440.0"),
+                tone("330.0")
+            ),
+            "backend.motifs[2].path: missing.wav: not a readable WAV file",
+        ),
+        (
+            "[teacher]\nrecording = \"x.wav\"\norder = [1, 2, 3]\n".to_string(),
+            "teacher.order: not allowed with teacher.recording",
+        ),
+        (
+            format!(
+                "{base}{}{}{}[learner]\nobserve = \"recording\"\n",
+                tone("440.0"),
+                tone("330.0"),
+                tone("550.0")
+            ),
+            "learner.observe: \"recording\" needs teacher.recording",
+        ),
+    ];
+    for (text, want) in cases {
+        std::fs::write(dir.join("bad.toml"), &text).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_mimic"))
+            .args(["check", "bad.toml"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{text}: {}", stderr(&o));
+        assert!(stderr(&o).contains(want), "want {want}\ngot {}", stderr(&o));
+    }
+}

@@ -34,7 +34,7 @@ if [ -n "$out" ]; then
 fi
 cfg="$work/from-sox.toml"
 sed "s|^recording = .*|recording = \"$work/recording.wav\"|" configs/audio-from-recording.toml > "$cfg"
-cargo run --quiet --release -- run "$cfg" --out "$work/out" --quiet
+cargo run --quiet -- run "$cfg" --out "$work/out" --quiet
 python3 - "$work/out/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
