@@ -98,7 +98,9 @@ pub fn write_audio_outputs(
     let rate = cfg.sample_rate_hz;
     let (ts, ls) = (pair.teacher.behaviour(), pair.learner.behaviour());
     wav(dir, "teacher.wav", cfg, ts)?;
-    wav(dir, "learner.wav", cfg, ls)?;
+    if !ls.is_empty() {
+        wav(dir, "learner.wav", cfg, ls)?;
+    }
     let n = cfg.sounds.len();
     let mut heard = None;
     if let Some(t0) = converged_from_s {

@@ -31,12 +31,31 @@ pub enum Command {
         /// Teacher periods to simulate (overrides `run.periods`).
         #[arg(long)]
         periods: Option<usize>,
+        /// The learner's seed (overrides `learner.seed`).
+        #[arg(long)]
+        seed: Option<u64>,
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
         /// Print the summary as JSON on stdout.
         #[arg(long)]
         json: bool,
+    },
+    /// Render the teacher's behaviour alone (activity, path or WAV), without a learner.
+    ///
+    /// Example: mimic render configs/audio-melody.toml --out out/melody-teacher
+    Render {
+        /// The config file.
+        config: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Teacher periods to render.
+        #[arg(long)]
+        periods: Option<usize>,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Validate a config without running it.
     ///
@@ -352,9 +371,36 @@ pub fn main() -> std::process::ExitCode {
             config,
             out,
             periods,
+            seed,
             quiet,
             json,
-        } => crate::session::run_command(&config, out.as_deref(), periods, quiet, json),
+        } => crate::session::run_command_with(
+            &config,
+            &crate::session::RunFlags {
+                out: out.as_deref(),
+                periods,
+                seed,
+                quiet,
+                json,
+                teacher_only: false,
+            },
+        ),
+        Command::Render {
+            config,
+            out,
+            periods,
+            quiet,
+        } => crate::session::run_command_with(
+            &config,
+            &crate::session::RunFlags {
+                out: out.as_deref(),
+                periods,
+                seed: None,
+                quiet,
+                json: false,
+                teacher_only: true,
+            },
+        ),
         Command::Check { config } => crate::config::Config::load(&config).map(|cfg| {
             println!("{}: ok ({} motifs)", cfg.path.display(), cfg.n());
         }),

@@ -32,6 +32,7 @@ pub mod pair;
 pub mod playback;
 pub mod plot;
 pub mod recording;
+pub mod report;
 pub mod robot_run;
 pub mod session;
 pub mod sweep;

@@ -23,6 +23,8 @@ pub struct RobotPair {
     pub learner: Robot,
     every: usize,
     count: usize,
+    /// False when the teacher is rendered alone (no learner path, no distance).
+    pub with_learner: bool,
 }
 
 impl RobotPair {
@@ -49,6 +51,7 @@ impl RobotPair {
             learner: make(seed.wrapping_add(1)),
             every,
             count: 0,
+            with_learner: true,
         }
     }
 
@@ -192,25 +195,35 @@ pub fn write_robot_outputs(
         "teacher_path.csv",
         csv(&header, rows(tp).into_iter()).as_bytes(),
     )?;
-    dir.write(
-        "learner_path.csv",
-        csv(&header, rows(lp).into_iter()).as_bytes(),
-    )?;
+    // A teacher rendered alone has no learner path, hence no distance.
+    let with_learner = pair.with_learner;
+    if with_learner {
+        dir.write(
+            "learner_path.csv",
+            csv(&header, rows(lp).into_iter()).as_bytes(),
+        )?;
+    }
     let (ot, h) = observe_path(tp, cfg.camera_rate_hz, cfg.camera_noise_m, seed ^ 0xC0FFEE);
     let (ol, _) = observe_path(lp, cfg.camera_rate_hz, cfg.camera_noise_m, seed ^ 0xBEEF);
-    let d = distance_series(&ot, &ol, h, period_s, cfg.smoothing_s);
+    let d = if with_learner {
+        distance_series(&ot, &ol, h, period_s, cfg.smoothing_s)
+    } else {
+        Vec::new()
+    };
     let (ot2, _) = observe_path(tp, cfg.camera_rate_hz, cfg.camera_noise_m, seed ^ 0xF00D);
     let floor = distance_series(&ot, &ot2, h, period_s, cfg.smoothing_s)
         .last()
         .map_or(0.0, |p| p.1);
-    dir.write(
-        "distance.csv",
-        csv(
-            &["t".to_string(), "D".to_string()],
-            d.iter().map(|&(t, v)| vec![t, v]),
-        )
-        .as_bytes(),
-    )?;
+    if with_learner {
+        dir.write(
+            "distance.csv",
+            csv(
+                &["t".to_string(), "D".to_string()],
+                d.iter().map(|&(t, v)| vec![t, v]),
+            )
+            .as_bytes(),
+        )?;
+    }
     // D(t) ends the smoother's half-window before the data: accept the last value that close.
     let reach = cfg.smoothing_s + 1.5 * h;
     let at = |t: f64| {
@@ -230,7 +243,11 @@ pub fn write_robot_outputs(
         final_distance: d.last().map(|p| p.1),
         distance_at_period: (1..=periods).map(|k| at(k as f64 * period_s)).collect(),
         noise_floor: floor,
-        motif_agreement_last_period: motif_agreement(tp, lp, control_window),
+        motif_agreement_last_period: if with_learner {
+            motif_agreement(tp, lp, control_window)
+        } else {
+            None
+        },
         teacher_bounding_box_m: bbox,
         teacher_fits_arena: bbox[0] >= 0.0
             && bbox[1] >= 0.0
@@ -240,7 +257,10 @@ pub fn write_robot_outputs(
         camera_noise_m: cfg.camera_noise_m,
         smoothing_s: cfg.smoothing_s,
     };
-    dir.write("paths.svg", paths_svg(cfg, tp, lp, &d).as_bytes())?;
+    dir.write(
+        "paths.svg",
+        paths_svg(cfg, tp, if with_learner { lp } else { &[] }, &d).as_bytes(),
+    )?;
     Ok(metric)
 }
 

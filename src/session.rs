@@ -188,6 +188,14 @@ pub fn output_folder(cfg: &Config, flag: Option<&Path>) -> PathBuf {
 /// # Errors
 /// A network that cannot be built or run, or an output that cannot be written.
 pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
+    run_with_progress(cfg, out, false)
+}
+
+/// [`run`], with a progress bar on standard error when `progress` (drawn only on a terminal).
+///
+/// # Errors
+/// As [`run`].
+pub fn run_with_progress(cfg: &Config, out: &Path, progress: bool) -> Result<RunResult> {
     let teacher = Teacher::from_config(cfg)?;
     let n = teacher.network.len();
     let seconds = cfg.run.periods as f64 * teacher.period_s();
@@ -216,6 +224,7 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
             if let Some(rc) = robot_cfg {
                 // Teacher alone: its robot driven at the control rate, the learner's robot idle.
                 let mut robots = RobotPair::new(rc, rc.control_rate_hz, 0);
+                robots.with_learner = false;
                 let mut solver = wlc::Solver::new(
                     teacher.network.clone(),
                     0.0,
@@ -272,7 +281,21 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
                 .as_ref()
                 .filter(|h| h.listening == crate::recording::Listening::Activity)
                 .map(|h| &h.trace);
+            let bar = if progress {
+                indicatif::ProgressBar::new(seconds.ceil() as u64)
+            } else {
+                indicatif::ProgressBar::hidden()
+            };
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} s of teacher behaviour  {elapsed_precise}",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            let mut clock = 0.0;
             let pair = run_pair(cfg, &teacher, section, seconds, recorded, |x, y, dt| {
+                clock += dt;
+                bar.set_position(clock as u64);
                 if let Some(r) = robots.as_mut() {
                     r.observe(x, y, dt);
                 }
@@ -280,6 +303,7 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
                     s.observe(x, y, dt);
                 }
             })?;
+            bar.finish_and_clear();
             let sections = learned_sections(cfg, &teacher, section, &pair);
             write_pair_outputs(&mut dir, &teacher, &pair, &sections.2)?;
             if let (Some(rc), Some(r)) = (robot_cfg, robots.as_ref()) {
@@ -360,11 +384,23 @@ pub fn run(cfg: &Config, out: &Path) -> Result<RunResult> {
         files: {
             let mut f = dir.written().to_vec();
             f.push("summary.json".into());
+            f.push("report.html".into());
             f
         },
     };
     let json = serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n";
     dir.write("summary.json", json.as_bytes())?;
+    // The page that a person opens after a run: every picture inline, the key numbers on top.
+    let pictures: Vec<(String, String)> = dir
+        .written()
+        .iter()
+        .filter(|f| f.ends_with(".svg"))
+        .filter_map(|f| Some((f.clone(), std::fs::read_to_string(out.join(f)).ok()?)))
+        .collect();
+    dir.write(
+        "report.html",
+        crate::report::report_html(&summary, &pictures).as_bytes(),
+    )?;
     Ok(RunResult {
         summary,
         out: out.to_path_buf(),
@@ -576,7 +612,57 @@ pub fn run_command(
     quiet: bool,
     json: bool,
 ) -> Result<()> {
+    run_command_with(
+        path,
+        &RunFlags {
+            out,
+            periods,
+            seed: None,
+            quiet,
+            json,
+            teacher_only: false,
+        },
+    )
+}
+
+/// Flags of `mimic run` and `mimic render` that override the config.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunFlags<'a> {
+    /// `--out`.
+    pub out: Option<&'a Path>,
+    /// `--periods`.
+    pub periods: Option<usize>,
+    /// `--seed` (the learner's).
+    pub seed: Option<u64>,
+    /// `--quiet`.
+    pub quiet: bool,
+    /// `--json`.
+    pub json: bool,
+    /// `mimic render`: the teacher alone.
+    pub teacher_only: bool,
+}
+
+/// `mimic run` / `mimic render` with all flags.
+///
+/// # Errors
+/// As [`Config::load`] and [`run`].
+pub fn run_command_with(path: &Path, flags: &RunFlags) -> Result<()> {
+    let (out, periods, quiet, json) = (flags.out, flags.periods, flags.quiet, flags.json);
     let mut cfg = Config::load(path)?;
+    if flags.teacher_only {
+        cfg.learner = None;
+    }
+    if let Some(seed) = flags.seed {
+        match cfg.learner.as_mut() {
+            Some(l) => l.seed = seed,
+            None => {
+                return Err(crate::error::MimicError::Flag {
+                    flag: "--seed",
+                    message: "the config has no [learner] to seed".into(),
+                });
+            }
+        }
+    }
     if let Some(p) = periods {
         if p == 0 {
             return Err(crate::error::MimicError::Flag {
@@ -587,7 +673,7 @@ pub fn run_command(
         cfg.run.periods = p;
     }
     let folder = output_folder(&cfg, out);
-    let result = run(&cfg, &folder)?;
+    let result = run_with_progress(&cfg, &folder, !quiet && !json)?;
     if json {
         println!(
             "{}",
