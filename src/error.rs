@@ -41,6 +41,17 @@ pub enum MimicError {
         /// The parser's message.
         message: String,
     },
+    /// A config whose values are each in range but cannot work together (e.g. a duration the
+    /// network cannot make at the configured time scale), found when the run starts.
+    #[error("{}: {key}: {message}", file.display())]
+    Infeasible {
+        /// The config file.
+        file: PathBuf,
+        /// The key to change.
+        key: &'static str,
+        /// What is wrong.
+        message: String,
+    },
     /// A config file that cannot be read.
     #[error("cannot read config {}: {source}", path.display())]
     Read {
@@ -85,6 +96,7 @@ impl MimicError {
             MimicError::Config { .. }
             | MimicError::Syntax { .. }
             | MimicError::Read { .. }
+            | MimicError::Infeasible { .. }
             | MimicError::Flag { .. } => 2,
             MimicError::Network(_) | MimicError::Write { .. } | MimicError::NotLearned { .. } => 1,
         }

@@ -42,7 +42,17 @@ impl Teacher {
                     cfg.epsilon,
                     cfg.time_scale_s,
                     &CalibrateOptions::default(),
-                )?;
+                )
+                .map_err(|e| match e {
+                    wlc::WlcError::UnreachableDuration { .. } => {
+                        crate::error::MimicError::Infeasible {
+                            file: cfg.path.clone(),
+                            key: "teacher.durations_s",
+                            message: e.to_string(),
+                        }
+                    }
+                    other => other.into(),
+                })?;
                 (
                     Couplings::teacher(c.alpha.clone())?,
                     c.time_scale_s,

@@ -596,19 +596,43 @@ fn bad_audio_configs_exit_2() {
 #[test]
 fn report_render_and_seed() {
     let out = temp_dir("report");
-    let o = mimic(&["run", "configs/paper-3-neurons.toml", "--out", out.to_str().unwrap(), "--quiet", "--periods", "3", "--seed", "9"]);
+    let o = mimic(&[
+        "run",
+        "configs/paper-3-neurons.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--periods",
+        "3",
+        "--seed",
+        "9",
+    ]);
     assert!(o.status.code().is_some_and(|c| c <= 1), "{}", stderr(&o));
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.starts_with("<!doctype html>") && html.matches("<svg").count() >= 3);
     assert_eq!(summary(&out)["learner"]["seed"], 9);
     // render: the teacher alone, no learner outputs.
     let r = temp_dir("render");
-    let o = mimic(&["render", "configs/robot-flower.toml", "--out", r.to_str().unwrap(), "--quiet", "--periods", "2"]);
+    let o = mimic(&[
+        "render",
+        "configs/robot-flower.toml",
+        "--out",
+        r.to_str().unwrap(),
+        "--quiet",
+        "--periods",
+        "2",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(r.join("teacher_path.csv").exists() && !r.join("learner_path.csv").exists());
     assert!(summary(&r).get("learner").is_none());
     // --seed needs a learner.
-    let o = mimic(&["run", "configs/fig2-six-neurons.toml", "--seed", "1", "--quiet"]);
+    let o = mimic(&[
+        "run",
+        "configs/fig2-six-neurons.toml",
+        "--seed",
+        "1",
+        "--quiet",
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--seed: the config has no [learner]"));
 }
