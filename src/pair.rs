@@ -7,7 +7,7 @@ use crate::teacher::{Recording, Teacher};
 use learning::{IterationReport, Learner, LearnerConfig, Phase};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use wlc::{Solver, Switch, SwitchTracker, Tolerances};
+use wlc::{Switch, SwitchTracker};
 
 /// Everything a pair run recorded.
 #[derive(Debug, Clone)]
@@ -68,7 +68,7 @@ pub fn run_pair(
         .map(|o| o.iter().map(|j| j - 1).collect());
     let mut learner = Learner::new(lc)?;
     let x0 = teacher.initial_state();
-    let mut solver = Solver::new(teacher.network.clone(), 0.0, &x0, Tolerances::default())?;
+    let mut solver = teacher.solver()?;
     let mut tracker = SwitchTracker::new(&x0);
     let mut rng = ChaCha8Rng::seed_from_u64(section.seed.wrapping_add(0x9E37_79B9));
     // A recorded teacher is observed frame by frame at the listener's hop instead.

@@ -225,12 +225,7 @@ pub fn run_with_progress(cfg: &Config, out: &Path, progress: bool) -> Result<Run
                 // Teacher alone: its robot driven at the control rate, the learner's robot idle.
                 let mut robots = RobotPair::new(rc, rc.control_rate_hz, 0);
                 robots.with_learner = false;
-                let mut solver = wlc::Solver::new(
-                    teacher.network.clone(),
-                    0.0,
-                    &teacher.initial_state(),
-                    wlc::Tolerances::default(),
-                )?;
+                let mut solver = teacher.solver()?;
                 let mut x = vec![0.0; n];
                 let idle = vec![1.0; n];
                 let steps = (seconds * rc.control_rate_hz).round() as usize;
@@ -249,12 +244,7 @@ pub fn run_with_progress(cfg: &Config, out: &Path, progress: bool) -> Result<Run
             }
             if let Some(ac) = audio_cfg {
                 let mut synths = SynthPair::new(ac);
-                let mut solver = wlc::Solver::new(
-                    teacher.network.clone(),
-                    0.0,
-                    &teacher.initial_state(),
-                    wlc::Tolerances::default(),
-                )?;
+                let mut solver = teacher.solver()?;
                 wlc::drive(
                     &mut solver,
                     &mut synths.teacher,

@@ -75,6 +75,19 @@ impl Teacher {
         self.durations.period * self.time_scale_s
     }
 
+    /// A solver of the teacher's network from its initial state, default tolerances.
+    ///
+    /// # Errors
+    /// Never for a valid teacher; the integrator's error type otherwise.
+    pub fn solver(&self) -> Result<Solver<Network>> {
+        Ok(Solver::new(
+            self.network.clone(),
+            0.0,
+            &self.initial_state(),
+            Tolerances::default(),
+        )?)
+    }
+
     /// The teacher's initial state: its first motif on (see [`wlc::initial_state`]).
     pub fn initial_state(&self) -> Vec<f64> {
         let first = self.network.pathway().order()[0] - 1;

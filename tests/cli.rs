@@ -22,6 +22,24 @@ fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
+/// `mimic check` on each config text: exit status 2 and the expected message.
+fn assert_rejected(dir: &Path, cases: &[(String, &str)]) {
+    for (text, want) in cases {
+        std::fs::write(dir.join("bad.toml"), text).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_mimic"))
+            .args(["check", "bad.toml"])
+            .current_dir(dir)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{text}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains(want),
+            "{text}\nwant {want}\ngot {}",
+            stderr(&o)
+        );
+    }
+}
+
 fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
@@ -438,16 +456,7 @@ fn bad_robot_configs_exit_2() {
             "backend.kind: \"laser\" is not a backend",
         ),
     ];
-    for (text, want) in cases {
-        std::fs::write(dir.join("bad.toml"), &text).unwrap();
-        let o = Command::new(env!("CARGO_BIN_EXE_mimic"))
-            .args(["check", "bad.toml"])
-            .current_dir(&dir)
-            .output()
-            .unwrap();
-        assert_eq!(o.status.code(), Some(2), "{text}: {}", stderr(&o));
-        assert!(stderr(&o).contains(want), "want {want}\ngot {}", stderr(&o));
-    }
+    assert_rejected(&dir, &cases);
 }
 
 #[test]
@@ -581,16 +590,7 @@ fn bad_audio_configs_exit_2() {
             "learner.observe: \"recording\" needs teacher.recording",
         ),
     ];
-    for (text, want) in cases {
-        std::fs::write(dir.join("bad.toml"), &text).unwrap();
-        let o = Command::new(env!("CARGO_BIN_EXE_mimic"))
-            .args(["check", "bad.toml"])
-            .current_dir(&dir)
-            .output()
-            .unwrap();
-        assert_eq!(o.status.code(), Some(2), "{text}: {}", stderr(&o));
-        assert!(stderr(&o).contains(want), "want {want}\ngot {}", stderr(&o));
-    }
+    assert_rejected(&dir, &cases);
 }
 
 #[test]
