@@ -53,7 +53,7 @@ fn one_period(c: &mut Criterion) {
                 black_box(s.u()[0])
             })
         });
-        // Dense n = 1000 costs a 10⁶-entry product per stage, ~35× the structured right-hand
+        // Dense n = 1000 costs a 10⁶-entry product per stage, ~55× the structured right-hand
         // side: one period would take minutes, so the dense path is timed at n ≤ 100 only.
         if n <= 100 {
             let dense = DenseNetwork::new(net.coupling_matrix(), 1e-5).unwrap();
