@@ -40,21 +40,23 @@ fn assert_rejected(dir: &Path, cases: &[(String, &str)]) {
     }
 }
 
+/// `mimic run CONFIG --out <temp> EXTRA…`, asserting success; returns the output folder.
+fn run_ok(config: &str, name: &str, extra: &[&str]) -> PathBuf {
+    let out = temp_dir(name);
+    let mut args = vec!["run", config, "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let o = mimic(&args);
+    assert!(o.status.success(), "{config}: {}", stderr(&o));
+    out
+}
+
 fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
 
 #[test]
 fn fig2_run_writes_summary_csv_and_svg() {
-    let out = temp_dir("fig2");
-    let o = mimic(&[
-        "run",
-        "configs/fig2-six-neurons.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let out = run_ok("configs/fig2-six-neurons.toml", "fig2", &["--quiet"]);
     let s = summary(&out);
     assert_eq!(s["teacher"]["order"], serde_json::json!([1, 2, 3, 4, 5, 6]));
     let d: Vec<f64> = serde_json::from_value(s["teacher"]["durations_s"].clone()).unwrap();
@@ -72,15 +74,7 @@ fn fig2_run_writes_summary_csv_and_svg() {
 
 #[test]
 fn paper_three_neuron_pair_learns_and_reports_timing() {
-    let out = temp_dir("p3");
-    let o = mimic(&[
-        "run",
-        "configs/paper-3-neurons.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let out = run_ok("configs/paper-3-neurons.toml", "p3", &["--quiet"]);
     let s = summary(&out);
     assert_eq!(s["learner"]["order"], serde_json::json!([1, 3, 2]));
     assert_eq!(s["rewiring"]["converged"], true);
@@ -103,17 +97,11 @@ fn paper_three_neuron_pair_learns_and_reports_timing() {
 
 #[test]
 fn paper_thirteen_neuron_pair_takes_five_iterations() {
-    let out = temp_dir("p13");
-    let o = mimic(&[
-        "run",
+    let out = run_ok(
         "configs/paper-13-neurons.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-        "--periods",
-        "7",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+        "p13",
+        &["--quiet", "--periods", "7"],
+    );
     let s = summary(&out);
     assert_eq!(s["rewiring"]["iterations"], 5);
     assert_eq!(s["rewiring"]["edges_found"][0], serde_json::json!([[7, 8]]));
@@ -365,17 +353,11 @@ fn sweep_small_meets_theorem_three() {
 
 #[test]
 fn robot_flower_learns_the_order_and_writes_paths_and_distance() {
-    let out = temp_dir("flower");
-    let o = mimic(&[
-        "run",
+    let out = run_ok(
         "configs/robot-flower.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-        "--periods",
-        "8",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+        "flower",
+        &["--quiet", "--periods", "8"],
+    );
     let s = summary(&out);
     assert_eq!(s["learner"]["order"], serde_json::json!([1, 3, 6, 4, 2, 5]));
     assert!(s["rewiring"]["iterations"].as_u64().unwrap() <= 5);
@@ -411,15 +393,7 @@ fn robot_flower_learns_the_order_and_writes_paths_and_distance() {
 
 #[test]
 fn robot_zigzag_fits_the_arena_and_turns_both_ways_equally() {
-    let out = temp_dir("zigzag");
-    let o = mimic(&[
-        "run",
-        "configs/robot-zigzag.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let out = run_ok("configs/robot-zigzag.toml", "zigzag", &["--quiet"]);
     let s = summary(&out);
     assert_eq!(s["metric"]["teacher_fits_arena"], true);
     let d: Vec<f64> = serde_json::from_value(s["teacher"]["durations_s"].clone()).unwrap();
@@ -461,15 +435,7 @@ fn bad_robot_configs_exit_2() {
 
 #[test]
 fn audio_melody_copies_order_and_rhythm_and_writes_wavs() {
-    let out = temp_dir("melody");
-    let o = mimic(&[
-        "run",
-        "configs/audio-melody.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let out = run_ok("configs/audio-melody.toml", "melody", &["--quiet"]);
     let s = summary(&out);
     assert_eq!(s["learner"]["order"], serde_json::json!([1, 4, 2, 6, 3, 5]));
     let errs: Vec<f64> = serde_json::from_value(s["learner"]["duration_errors"].clone()).unwrap();
@@ -497,17 +463,11 @@ fn audio_melody_copies_order_and_rhythm_and_writes_wavs() {
 
 #[test]
 fn audio_from_a_shipped_sox_recording_learns_order_and_durations() {
-    let out = temp_dir("fromrec");
-    let o = mimic(&[
-        "run",
+    let out = run_ok(
         "configs/audio-from-recording.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-        "--periods",
-        "12",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+        "fromrec",
+        &["--quiet", "--periods", "12"],
+    );
     let s = summary(&out);
     assert_eq!(s["recording"]["listening"], "segmentation");
     assert_eq!(s["learner"]["order"], serde_json::json!([1, 4, 2, 6, 3, 5]));
@@ -521,15 +481,7 @@ fn audio_from_a_shipped_sox_recording_learns_order_and_durations() {
 
 #[test]
 fn audio_syllables_run() {
-    let out = temp_dir("syll");
-    let o = mimic(&[
-        "run",
-        "configs/audio-syllables.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    let out = run_ok("configs/audio-syllables.toml", "syll", &["--quiet"]);
     assert_eq!(
         summary(&out)["learner"]["order"],
         serde_json::json!([1, 4, 3, 2, 5])
