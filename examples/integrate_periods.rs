@@ -2,7 +2,10 @@
 //! periods from a point on its limit cycle and print, as JSON, the start state, the onset
 //! times of motif 1 and the wall time of the integration alone.
 //!
-//! `cargo run --release --example integrate_periods -- N PERIODS EPSILON RTOL`
+//! `cargo run --release --example integrate_periods -- N PERIODS EPSILON RTOL [REPEATS]`
+//!
+//! The timed integration runs REPEATS times (default 3) and the shortest wall time is
+//! reported: the usual guard against a shared machine's noise.
 
 use std::time::Instant;
 use wlc::{
@@ -23,6 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let periods: usize = args.get(1).map_or(Ok(100), |s| s.parse())?;
     let epsilon: f64 = args.get(2).map_or(Ok(1e-5), |s| s.parse())?;
     let rtol: f64 = args.get(3).map_or(Ok(1e-8), |s| s.parse())?;
+    let repeats: usize = args.get(4).map_or(Ok(3), |s| s.parse())?;
     let net = Network::new(
         Pathway::ascending(n)?,
         Couplings::teacher(alpha(n))?,
@@ -56,18 +60,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         rtol,
         max_step: 2.0,
     };
-    let start = Instant::now();
-    let mut solver = Solver::new(net, 0.0, &x0, tol)?;
-    let mut tracker = SwitchTracker::new(&x0);
-    let mut switches: Vec<Switch> = Vec::new();
     let t_end = periods as f64 * period + 0.5 * period;
-    while solver.t() < t_end {
-        solver.step_towards(t_end)?;
-        tracker.scan(&solver, &mut switches);
+    let mut best = f64::INFINITY;
+    let mut run = None;
+    for _ in 0..repeats.max(1) {
+        let start = Instant::now();
+        let mut solver = Solver::new(net.clone(), 0.0, &x0, tol)?;
+        let mut tracker = SwitchTracker::new(&x0);
+        let mut switches: Vec<Switch> = Vec::new();
+        while solver.t() < t_end {
+            solver.step_towards(t_end)?;
+            tracker.scan(&solver, &mut switches);
+        }
+        best = best.min(start.elapsed().as_secs_f64());
+        run = Some((switches, solver.stats()));
     }
-    let wall = start.elapsed().as_secs_f64();
+    let (switches, stats) = run.expect("at least one run");
+    let wall = best;
     let onsets: Vec<f64> = switches.iter().filter(|s| s.to == 0).map(|s| s.t).collect();
-    let stats = solver.stats();
     println!(
         "{{\"n\": {n}, \"epsilon\": {epsilon}, \"period\": {period}, \"alpha\": {:?}, \"x0\": {:?}, \"onsets\": {:?}, \"wall_s\": {wall}, \"steps\": {}, \"rhs_calls\": {}}}",
         alpha(n),

@@ -37,6 +37,7 @@ pub mod integrate;
 pub mod motifs;
 pub mod network;
 pub mod pathway;
+mod simd;
 
 pub use calibrate::{CalibrateOptions, Calibration, calibrate};
 pub use durations::{
@@ -44,7 +45,7 @@ pub use durations::{
     measure_system,
 };
 pub use error::{Result, WlcError};
-pub use integrate::{Solver, Stats, Tolerances};
+pub use integrate::{Method, Solver, Stats, Tolerances};
 pub use motifs::{ActivityTrace, Motifs, ReadActivity, WinnerLog, drive};
 pub use network::{Couplings, DenseNetwork, LogSystem, Network};
 pub use pathway::Pathway;

@@ -125,6 +125,9 @@ pub struct Network {
     // `2 − α_{p(i)}` in neuron order, kept in step with `couplings`: one gather less per
     // neuron in the hot loop.
     weight_of_predecessor: Vec<f64>,
+    // The pathway is the cycle 1 → 2 → … → n (the learner's starting wiring, a common
+    // teacher), whose right-hand side needs no gather.
+    predecessor_is_previous: bool,
 }
 
 impl Network {
@@ -143,6 +146,7 @@ impl Network {
         check_epsilon(epsilon)?;
         let mut net = Self {
             weight_of_predecessor: vec![0.0; pathway.len()],
+            predecessor_is_previous: false,
             pathway,
             couplings: couplings.0,
             epsilon,
@@ -188,6 +192,9 @@ impl Network {
         for (i, w) in self.weight_of_predecessor.iter_mut().enumerate() {
             *w = 2.0 - self.couplings[self.pathway.predecessor(i)];
         }
+        let n = self.len();
+        self.predecessor_is_previous =
+            (0..n).all(|i| self.pathway.predecessor(i) == (i + n - 1) % n);
     }
 
     /// Replace the pathway (rewiring), keeping the couplings.
@@ -260,13 +267,50 @@ impl LogSystem for Network {
         self.len()
     }
 
+    #[inline(always)]
     fn rhs_log(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
-        for (xi, &ui) in x.iter_mut().zip(u) {
-            *xi = crate::fastexp::exp(ui);
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::has_avx2_fma() {
+            // SAFETY: the CPU has AVX2 and FMA, checked on the line above.
+            return unsafe { self.rhs_log_avx2_fma(u, x, du) };
         }
-        self.coupled_input(x, du);
-        for (d, &xi) in du.iter_mut().zip(x.iter()) {
-            *d = 1.0 - *d + self.epsilon / xi;
+        self.rhs_log_with::<false>(u, x, du);
+    }
+}
+
+impl Network {
+    /// The right-hand side compiled for AVX2 with fused multiply-adds in `exp`.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn rhs_log_avx2_fma(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
+        self.rhs_log_with::<true>(u, x, du);
+    }
+
+    #[inline(always)]
+    fn rhs_log_with<const FUSED: bool>(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
+        let n = self.len();
+        let (u, x, du) = (&u[..n], &mut x[..n], &mut du[..n]);
+        // du first holds ε/x, then the whole right-hand side
+        // 1 − (ρx)_i + ε/x_i with (ρx)_i = 2Σx − x_i − (2 − α_p) x_p.
+        let total = crate::fastexp::exp_pair_and_sum::<FUSED>(u, x, du, self.epsilon);
+        let base = 1.0 - 2.0 * total;
+        let weight = &self.weight_of_predecessor[..n];
+        let x: &[f64] = x;
+        if self.predecessor_is_previous {
+            // Cycle 1 → 2 → … → n: the predecessor of i is i − 1, a shifted contiguous load.
+            du[0] += base + x[0] + weight[0] * x[n - 1];
+            for i in 1..n {
+                du[i] += base + x[i] + weight[i] * x[i - 1];
+            }
+        } else {
+            let pred = &self.pathway.predecessors()[..n];
+            for i in 0..n {
+                // SAFETY: a `Pathway`'s predecessors are a permutation of 0..n (checked when
+                // it is built; `set_pathway` keeps n), and `x` has length n. The unchecked
+                // gather is what lets this loop vectorise.
+                let x_pred = unsafe { *x.get_unchecked(pred[i]) };
+                du[i] += base + x[i] + weight[i] * x_pred;
+            }
         }
     }
 }
@@ -415,6 +459,44 @@ mod tests {
         dense.rhs_log(&u, &mut scratch, &mut b);
         for (p, q) in a.iter().zip(&b) {
             assert!((p - q).abs() < 1e-12, "{p} vs {q}");
+        }
+    }
+
+    #[test]
+    fn every_build_of_the_log_rhs_agrees_with_the_dense_one() {
+        // The shifted-load path (cycle 1 → … → n) and the gather path (any other cycle), each
+        // with and without fused multiply-adds, against faer's matrix–vector product; n = 37
+        // leaves a remainder after every vector width.
+        let n = 37;
+        let alpha: Vec<f64> = (0..n).map(|j| 0.05 + 0.9 * j as f64 / n as f64).collect();
+        let shuffled: Vec<i64> = (0..n).map(|k| ((k * 10) % n + 1) as i64).collect();
+        for order in [(1..=n as i64).collect::<Vec<_>>(), shuffled] {
+            let pathway = Pathway::from_order(&order).unwrap();
+            let net =
+                Network::new(pathway, Couplings::teacher(alpha.clone()).unwrap(), 1e-4).unwrap();
+            assert_eq!(net.predecessor_is_previous, order[1] == 2);
+            let dense = DenseNetwork::new(net.coupling_matrix(), 1e-4).unwrap();
+            let u: Vec<f64> = (0..n).map(|j| -(((j * 7919) % 23) as f64) * 0.5).collect();
+            let (mut x, mut want) = (vec![0.0; n], vec![0.0; n]);
+            dense.rhs_log(&u, &mut x, &mut want);
+            let (mut plain, mut fused) = (vec![0.0; n], vec![0.0; n]);
+            net.rhs_log_with::<false>(&u, &mut x, &mut plain);
+            net.rhs_log_with::<true>(&u, &mut x, &mut fused);
+            for i in 0..n {
+                let scale = want[i].abs().max(1.0);
+                assert!(
+                    (plain[i] - want[i]).abs() < 1e-12 * scale,
+                    "{i}: {} vs {}",
+                    plain[i],
+                    want[i]
+                );
+                assert!(
+                    (fused[i] - want[i]).abs() < 1e-12 * scale,
+                    "{i}: {} vs {}",
+                    fused[i],
+                    want[i]
+                );
+            }
         }
     }
 
