@@ -1,9 +1,18 @@
 #!/usr/bin/env python3
 """Side-by-side: the same WLC teacher integrated by SciPy's solve_ivp (DOP853) and by mimic.
 
-Cycle 1→…→n, α spread over [0.2, 0.8], ε = 1e-5, from the same point on the limit cycle,
-rtol 1e-8. Checks that both give the same onset times of motif 1 (to ~1e-5 relative) and
-prints the wall-time ratio. Installs SciPy with pip when it is missing.
+Cycle 1→…→n, α spread over [0.2, 0.8], ε = 1e-5, from the same point on the limit cycle.
+SciPy integrates x with rtol 1e-8 (atol 1e-13, so that x ~ ε is resolved too); mimic integrates
+ln x with its default pair (DOP853). Both runs' motif-1 onset times are checked to agree to
+1e-5 relative, and both are compared with a reference from mimic's *other* pair (DOPRI5 at
+1e-12), so that the errors, not just the tolerances, are compared. Printed per case:
+
+* the ratio at the same rtol (1e-8 for both), and
+* the ratio at equal accuracy: mimic at the loosest rtol of a ladder whose onset error is no
+  larger than SciPy's.
+
+mimic's wall time is the shortest of 3 runs of the integration alone; SciPy's is one run.
+Installs SciPy with pip when it is missing.
 
     python3 benches/scipy_baseline.py            # n = 13 (100 periods) and n = 1000 (1 period)
     python3 benches/scipy_baseline.py 13:100 100:10
@@ -19,19 +28,20 @@ except ImportError:
     from scipy.integrate import solve_ivp
 
 EPS, RTOL = 1e-5, 1e-8
+LADDER = [1e-8, 2e-8, 5e-8, 1e-7, 2e-7, 5e-7, 1e-6]
 
 
-def mimic(n, periods, rtol=RTOL):
+def mimic(n, periods, rtol=RTOL, method="dop853", repeats=3):
     out = subprocess.run(
         ["cargo", "run", "--quiet", "--release", "--example", "integrate_periods", "--",
-         str(n), str(periods), str(EPS), str(rtol)],
+         str(n), str(periods), str(EPS), str(rtol), str(repeats), method],
         check=True, capture_output=True, text=True).stdout
     return json.loads(out)
 
 
 def max_rel(a, b):
-    k = min(len(a), len(b))
-    return max(abs(p - q) / q for p, q in zip(a[:k], b[:k]))
+    assert len(a) == len(b), f"{len(a)} onsets vs {len(b)}"
+    return max(abs(p - q) / q for p, q in zip(a, b))
 
 
 def scipy_run(m, periods):
@@ -53,25 +63,35 @@ def scipy_run(m, periods):
     sol = solve_ivp(rhs, (0.0, t_end), np.array(m["x0"]), method="DOP853",
                     rtol=RTOL, atol=1e-13, events=onset)
     wall = time.perf_counter() - start
-    return list(sol.t_events[0]), wall, sol.nfev
+    # The start state sits at an onset, which the event finder may report.
+    onsets = [t for t in sol.t_events[0] if t > 1e-6 * m["period"]]
+    return onsets, wall, sol.nfev
 
 
 def main():
     cases = [tuple(int(v) for v in a.split(":")) for a in sys.argv[1:]] or [(13, 100), (1000, 1)]
-    print("| n | periods | SciPy DOP853 (s) | mimic (s) | ratio | onsets SciPy vs mimic | SciPy error | mimic error |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| n | periods | SciPy DOP853 rtol 1e-8 (s) | its error | mimic rtol 1e-8 (s) | its error "
+          "| ratio | mimic at equal accuracy: rtol, (s), error | ratio |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for n, periods in cases:
         m = mimic(n, periods)
         s_on, s_wall, _ = scipy_run(m, periods)
-        # Motif 1's onsets; the start state sits at one, which the event finder may report.
-        s_on = [t for t in s_on if t > 1e-6 * m["period"]]
-        diff = max_rel(s_on, m["onsets"])
-        # Errors against a tight mimic reference (1e-12), where that is affordable.
-        errs = "– | –"
-        if n <= 100:
-            ref = mimic(n, periods, 1e-12)["onsets"]
-            errs = f"{max_rel(s_on, ref):.1e} | {max_rel(m['onsets'], ref):.1e}"
-        print(f"| {n} | {periods} | {s_wall:.3f} | {m['wall_s']:.4f} | {s_wall / m['wall_s']:.0f}× | {diff:.1e} | {errs} |")
+        agree = max_rel(s_on, m["onsets"])
+        assert agree < 1e-5, f"n = {n}: SciPy and mimic onsets differ by {agree:.1e} relative"
+        ref = mimic(n, periods, 1e-12, "dopri5", repeats=1)["onsets"]
+        s_err, m_err = max_rel(s_on, ref), max_rel(m["onsets"], ref)
+        # The loosest tolerance whose error is still no larger than SciPy's.
+        equal = m
+        for rtol in LADDER[1:]:
+            trial = mimic(n, periods, rtol)
+            trial["rtol"] = rtol
+            if max_rel(trial["onsets"], ref) > s_err:
+                break
+            equal = trial
+        e_err = max_rel(equal["onsets"], ref)
+        print(f"| {n} | {periods} | {s_wall:.3f} | {s_err:.1e} | {m['wall_s']:.4f} | {m_err:.1e} "
+              f"| {s_wall / m['wall_s']:.0f}× | {equal.get('rtol', RTOL):.0e}, {equal['wall_s']:.4f}, "
+              f"{e_err:.1e} | {s_wall / equal['wall_s']:.0f}× |", flush=True)
 
 
 if __name__ == "__main__":

@@ -2,14 +2,15 @@
 //! periods from a point on its limit cycle and print, as JSON, the start state, the onset
 //! times of motif 1 and the wall time of the integration alone.
 //!
-//! `cargo run --release --example integrate_periods -- N PERIODS EPSILON RTOL [REPEATS]`
+//! `cargo run --release --example integrate_periods -- N PERIODS EPSILON RTOL [REPEATS] [METHOD]`
 //!
 //! The timed integration runs REPEATS times (default 3) and the shortest wall time is
-//! reported: the usual guard against a shared machine's noise.
+//! reported: the usual guard against a shared machine's noise. METHOD is `dop853` (default)
+//! or `dopri5`.
 
 use std::time::Instant;
 use wlc::{
-    Couplings, MeasureOptions, Network, Pathway, Solver, Switch, SwitchTracker, Tolerances,
+    Couplings, MeasureOptions, Method, Network, Pathway, Solver, Switch, SwitchTracker, Tolerances,
     initial_state, measure_durations,
 };
 
@@ -27,6 +28,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let epsilon: f64 = args.get(2).map_or(Ok(1e-5), |s| s.parse())?;
     let rtol: f64 = args.get(3).map_or(Ok(1e-8), |s| s.parse())?;
     let repeats: usize = args.get(4).map_or(Ok(3), |s| s.parse())?;
+    let method = match args.get(5).map(String::as_str) {
+        None | Some("dop853") => Method::Dop853,
+        Some("dopri5") => Method::Dopri5,
+        Some(other) => return Err(format!("METHOD: {other:?}, allowed dop853 or dopri5").into()),
+    };
     let net = Network::new(
         Pathway::ascending(n)?,
         Couplings::teacher(alpha(n))?,
@@ -65,7 +71,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut run = None;
     for _ in 0..repeats.max(1) {
         let start = Instant::now();
-        let mut solver = Solver::new(net.clone(), 0.0, &x0, tol)?;
+        let mut solver = Solver::with_method(net.clone(), 0.0, &x0, tol, method)?;
         let mut tracker = SwitchTracker::new(&x0);
         let mut switches: Vec<Switch> = Vec::new();
         while solver.t() < t_end {

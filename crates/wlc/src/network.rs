@@ -128,6 +128,8 @@ pub struct Network {
     // The pathway is the cycle 1 → 2 → … → n (the learner's starting wiring, a common
     // teacher), whose right-hand side needs no gather.
     predecessor_is_previous: bool,
+    // Which build of the right-hand side this CPU runs (see `simd`), decided once.
+    level: crate::simd::Level,
 }
 
 impl Network {
@@ -147,6 +149,7 @@ impl Network {
         let mut net = Self {
             weight_of_predecessor: vec![0.0; pathway.len()],
             predecessor_is_previous: false,
+            level: crate::simd::level(pathway.len()),
             pathway,
             couplings: couplings.0,
             epsilon,
@@ -269,20 +272,35 @@ impl LogSystem for Network {
 
     #[inline(always)]
     fn rhs_log(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::has_avx2_fma() {
-            // SAFETY: the CPU has AVX2 and FMA, checked on the line above.
-            return unsafe { self.rhs_log_avx2_fma(u, x, du) };
+        match self.level {
+            // SAFETY (both arms): `level` checked that the CPU has these features.
+            #[cfg(target_arch = "x86_64")]
+            crate::simd::Level::Avx512 => unsafe { self.rhs_log_avx512(u, x, du) },
+            #[cfg(target_arch = "x86_64")]
+            crate::simd::Level::Avx2Fma => unsafe { self.rhs_log_avx2_fma(u, x, du) },
+            crate::simd::Level::Baseline => self.rhs_log_with::<false>(u, x, du),
         }
-        self.rhs_log_with::<false>(u, x, du);
     }
 }
 
 impl Network {
+    /// Force a build of the right-hand side (tests of the builds against each other).
+    #[cfg(test)]
+    pub(crate) fn force_level(&mut self, level: crate::simd::Level) {
+        self.level = level;
+    }
+
     /// The right-hand side compiled for AVX2 with fused multiply-adds in `exp`.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn rhs_log_avx2_fma(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
+        self.rhs_log_with::<true>(u, x, du);
+    }
+
+    /// As [`Self::rhs_log_avx2_fma`], for 512-bit vectors.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,avx512f")]
+    unsafe fn rhs_log_avx512(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
         self.rhs_log_with::<true>(u, x, du);
     }
 

@@ -190,6 +190,8 @@ pub struct Solver<S: LogSystem> {
     h_prev: f64,
     dense: RefCell<Dense>,
     stats: Cell<Stats>,
+    // Which build of the hot loops this CPU runs (see `simd`), decided once.
+    level: crate::simd::Level,
 }
 
 impl<S: LogSystem> Solver<S> {
@@ -273,6 +275,7 @@ impl<S: LogSystem> Solver<S> {
             }),
             u,
             stats: Cell::new(Stats::default()),
+            level: crate::simd::level(n),
         })
     }
 
@@ -373,21 +376,29 @@ impl<S: LogSystem> Solver<S> {
     /// [`WlcError::StepSizeUnderflow`] when the tolerance cannot be met,
     /// [`WlcError::NonFinite`] when the state stops being finite.
     pub fn step_towards(&mut self, t_limit: f64) -> Result<f64> {
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::has_avx2_fma() {
-            // SAFETY: the CPU has AVX2 and FMA, checked on the line above.
-            return unsafe { self.step_towards_avx2(t_limit) };
+        match self.level {
+            // SAFETY (both arms): `level` checked that the CPU has these features.
+            #[cfg(target_arch = "x86_64")]
+            crate::simd::Level::Avx512 => unsafe { self.step_towards_avx512(t_limit) },
+            #[cfg(target_arch = "x86_64")]
+            crate::simd::Level::Avx2Fma => unsafe { self.step_towards_avx2(t_limit) },
+            crate::simd::Level::Baseline => self.step_towards_inline::<false>(t_limit),
         }
-        self.step_towards_inline::<false>(t_limit)
     }
 
     /// The same code compiled for 256-bit vectors with fused multiply-adds: twice the lanes of
     /// the baseline x86-64 build, the same operations in the same order, each `a·b + c`
-    /// rounded once instead of twice (so results differ from the baseline build in the last
-    /// bits, and agree bit for bit among machines that take this path).
+    /// rounded once instead of twice (see `simd`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn step_towards_avx2(&mut self, t_limit: f64) -> Result<f64> {
+        self.step_towards_inline::<true>(t_limit)
+    }
+
+    /// As [`Self::step_towards_avx2`], for 512-bit vectors.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,avx512f")]
+    unsafe fn step_towards_avx512(&mut self, t_limit: f64) -> Result<f64> {
         self.step_towards_inline::<true>(t_limit)
     }
 
@@ -573,18 +584,25 @@ impl<S: LogSystem> Solver<S> {
             return;
         }
         let dense = &mut *self.dense.borrow_mut();
-        #[cfg(target_arch = "x86_64")]
-        if crate::simd::has_avx2_fma() {
-            // SAFETY: the CPU has AVX2 and FMA, checked on the line above.
-            unsafe { self.build_dense_avx2(dense) };
-            return;
+        match self.level {
+            // SAFETY (both arms): `level` checked that the CPU has these features.
+            #[cfg(target_arch = "x86_64")]
+            crate::simd::Level::Avx512 => unsafe { self.build_dense_avx512(dense) },
+            #[cfg(target_arch = "x86_64")]
+            crate::simd::Level::Avx2Fma => unsafe { self.build_dense_avx2(dense) },
+            crate::simd::Level::Baseline => self.build_dense_inline::<false>(dense),
         }
-        self.build_dense_inline::<false>(dense);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     unsafe fn build_dense_avx2(&self, dense: &mut Dense) {
+        self.build_dense_inline::<true>(dense);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma,avx512f")]
+    unsafe fn build_dense_avx512(&self, dense: &mut Dense) {
         self.build_dense_inline::<true>(dense);
     }
 

@@ -210,3 +210,50 @@ fn dense_output_survives_a_change_of_the_system() {
     other.dense_x(t_mid, &mut after);
     assert_eq!(before, after);
 }
+
+#[test]
+fn the_builds_for_each_vector_width_agree() {
+    // Baseline (separate roundings) against the fused builds: equal to the tolerance; AVX2
+    // against AVX-512 (same operations, wider registers): equal bit for bit.
+    use crate::simd::Level;
+    let n = 70;
+    let alpha: Vec<f64> = (0..n).map(|j| 0.2 + 0.6 * j as f64 / n as f64).collect();
+    let order: Vec<i64> = (0..n).map(|k| ((k * 11) % n + 1) as i64).collect();
+    let run = |level: Level| {
+        let mut net = Network::new(
+            Pathway::from_order(&order).unwrap(),
+            Couplings::teacher(alpha.clone()).unwrap(),
+            1e-4,
+        )
+        .unwrap();
+        net.force_level(level);
+        let x0 = initial_state(n, 0, 1e-4);
+        let mut s = Solver::new(net, 0.0, &x0, Tolerances::default()).unwrap();
+        s.level = level;
+        s.advance_to(400.0).unwrap();
+        let mut x = vec![0.0; n];
+        s.dense_x(0.5 * (s.t_prev() + s.t()), &mut x);
+        (s.u().to_vec(), x)
+    };
+    let (baseline, _) = run(Level::Baseline);
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::is_x86_feature_detected as has;
+        if !(has!("avx2") && has!("fma")) {
+            eprintln!("no AVX2 + FMA here: only the baseline build was run");
+            return;
+        }
+        let (avx2, avx2_dense) = run(Level::Avx2Fma);
+        assert!(
+            max_difference(&avx2, &baseline) < 1e-7,
+            "{}",
+            max_difference(&avx2, &baseline)
+        );
+        if has!("avx512f") {
+            let (avx512, avx512_dense) = run(Level::Avx512);
+            assert_eq!(avx2, avx512);
+            assert_eq!(avx2_dense, avx512_dense);
+        }
+    }
+    let _ = baseline;
+}
