@@ -1,11 +1,12 @@
 //! Right-hand side and one-period integration, structured (O(n)) vs dense (faer), for
-//! n = 6, 13, 100, 1000. `cargo bench --bench network`.
+//! n = 6, 13, 100, 1000, and the two Runge–Kutta pairs on one period. `cargo bench --bench
+//! network`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use wlc::{
-    Couplings, DenseNetwork, LogSystem, MeasureOptions, Network, Pathway, Solver, Tolerances,
-    initial_state, measure_durations,
+    Couplings, DenseNetwork, LogSystem, MeasureOptions, Method, Network, Pathway, Solver,
+    Tolerances, initial_state, measure_durations,
 };
 
 fn network(n: usize) -> Network {
@@ -70,5 +71,28 @@ fn one_period(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rhs, one_period);
+fn one_period_by_method(c: &mut Criterion) {
+    let mut g = c.benchmark_group("one_period_by_method");
+    g.sample_size(10);
+    for n in [13, 100] {
+        let net = network(n);
+        let period = measure_durations(&net, &MeasureOptions::default())
+            .unwrap()
+            .period;
+        let x0 = initial_state(n, 0, 1e-5);
+        for (name, method) in [("dopri5", Method::Dopri5), ("dop853", Method::Dop853)] {
+            g.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| {
+                    let tol = Tolerances::default();
+                    let mut s = Solver::with_method(net.clone(), 0.0, &x0, tol, method).unwrap();
+                    s.advance_to(period).unwrap();
+                    black_box(s.u()[0])
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, rhs, one_period, one_period_by_method);
 criterion_main!(benches);

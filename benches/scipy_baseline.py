@@ -11,7 +11,8 @@ ln x with its default pair (DOP853). Both runs' motif-1 onset times are checked 
 * the ratio at equal accuracy: mimic at the loosest rtol of a ladder whose onset error is no
   larger than SciPy's.
 
-mimic's wall time is the shortest of 3 runs of the integration alone; SciPy's is one run.
+mimic's wall time is the shortest of 3 runs (10 for short cases) of the integration alone;
+SciPy's is one run.
 Installs SciPy with pip when it is missing.
 
     python3 benches/scipy_baseline.py            # n = 13 (100 periods) and n = 1000 (1 period)
@@ -31,7 +32,9 @@ EPS, RTOL = 1e-5, 1e-8
 LADDER = [1e-8, 2e-8, 5e-8, 1e-7, 2e-7, 5e-7, 1e-6]
 
 
-def mimic(n, periods, rtol=RTOL, method="dop853", repeats=3):
+def mimic(n, periods, rtol=RTOL, method="dop853", repeats=None):
+    # Short runs are repeated more: their shortest time is the one free of the machine's noise.
+    repeats = repeats or (10 if n * periods <= 10_000 else 3)
     out = subprocess.run(
         ["cargo", "run", "--quiet", "--release", "--example", "integrate_periods", "--",
          str(n), str(periods), str(EPS), str(rtol), str(repeats), method],

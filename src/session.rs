@@ -344,7 +344,8 @@ pub fn run_with_progress(cfg: &Config, out: &Path, progress: bool) -> Result<Run
             epsilon: cfg.epsilon,
             time_scale_s: teacher.time_scale_s,
             integrator: format!(
-                "Dormand-Prince 5(4) in ln x, {:?}",
+                "{} in ln x, {:?}",
+                wlc::Method::default().name(),
                 wlc::Tolerances::default()
             ),
             x_range: [rec.min_x, rec.max_x],

@@ -21,7 +21,7 @@
 //! ```
 //!
 //! Modules, one job each: [`pathway`] (which neuron follows which), [`network`] (the
-//! right-hand side, structured and dense), [`integrate`] (Dormand–Prince 5(4) in `ln x` with
+//! right-hand side, structured and dense), [`integrate`] (Dormand–Prince 8(5,3) or 5(4) in `ln x` with
 //! dense output), [`durations`] (switch times, on-times, period), [`calibrate`](mod@calibrate) (α from target
 //! durations), [`motifs`] (the backend trait). A new backend in one file:
 //! `examples/custom_backend.rs` in the repository.

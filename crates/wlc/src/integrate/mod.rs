@@ -1,4 +1,5 @@
-//! Adaptive Dormand–Prince 5(4) integration in log-coordinates with dense output.
+//! Adaptive Runge–Kutta integration in log-coordinates with dense output: Dormand–Prince
+//! 8(5,3) ("DOP853", the default) or 5(4).
 //!
 //! # Why this integrator
 //! A WLC trajectory spends most of its time near saddles where all but one neuron sit at
@@ -9,17 +10,28 @@
 //! construction and is resolved to the same relative accuracy at 1e-12 as at 1.
 //!
 //! The system is not stiff on the limit cycle (the Jacobian's eigenvalues are O(1): 1 − α_j,
-//! −1, see `Network::escape_rate`), so an explicit embedded pair is the right tool. We use
-//! Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, *Solving ODEs I*, II.5) with FSAL, the PI
-//! step-size controller of Hairer's DOPRI5 and its 4th-order continuous extension, written here
-//! rather than taken from a crate because the switch detector needs per-component access to
-//! the dense output of the last step, and the learner changes the couplings between steps.
+//! −1, see `Network::escape_rate`), so an explicit embedded pair is the right tool. The
+//! default is Dormand & Prince's 8(5,3) pair with Hairer's step control and its 7th-order
+//! continuous extension (Hairer, Nørsett & Wanner, *Solving ODEs I*, II.10): at the
+//! tolerances used here (1e-8 … 1e-12) it needs 1.5–3× fewer derivative evaluations than the
+//! 5(4) pair for the same error ([`Method::Dopri5`] stays available, with Hairer's PI control
+//! and 4th-order dense output). The dense output of a step is built only when somebody asks
+//! for it (the switch detector does so only for steps in which the leader changes), which for
+//! DOP853 saves its three extra stages on most steps. Both are written here rather than taken
+//! from a crate because the switch detector needs per-component access to the dense output
+//! and the learner changes the couplings between steps.
 //!
 //! # Tolerances
-//! The error of each step is measured in `u` with weights `atol + rtol·|u|`, RMS over neurons.
-//! Defaults ([`Tolerances::default`]): `atol = rtol = 1e-10`, `max_step = 0.5` time units
-//! (so that a step never spans two switches). With these, durations of the paper's networks
-//! agree with a 1e-13 reference to ~1e-8 relative (see the crate tests).
+//! The error of each step is measured in `u` with weights `atol + rtol·max(|u|, |u_new|)`,
+//! RMS over neurons (DOP853: Hairer's blend of its 5th- and 3rd-order estimates). Defaults
+//! ([`Tolerances::default`]): `atol = rtol = 1e-10`, `max_step = 0.5` time units (so that a step
+//! never spans two switches). With these, durations of the paper's networks agree with a
+//! 1e-13 reference to ~1e-8 relative (see the crate tests).
+//!
+//! # Speed
+//! The loops over neurons (stages, error norm, dense output, the right-hand side and its
+//! `exp`) are compiled three times — baseline, AVX2 + FMA, AVX-512 for n ≥ 64 — and the
+//! solver picks the fastest build the CPU runs when it is created (`simd`).
 
 use crate::error::{Result, WlcError};
 use crate::network::LogSystem;
@@ -108,6 +120,18 @@ pub enum Method {
 }
 
 impl Method {
+    /// A human-readable name, for reports.
+    ///
+    /// ```
+    /// assert_eq!(wlc::Method::Dopri5.name(), "Dormand-Prince 5(4)");
+    /// ```
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Dopri5 => "Dormand-Prince 5(4)",
+            Self::Dop853 => "Dormand-Prince 8(5,3) (DOP853)",
+        }
+    }
+
     /// Stage vectors a step keeps (including the derivative at the new point).
     fn stages(self) -> usize {
         match self {
