@@ -357,8 +357,9 @@ mod tests {
     }
 
     #[test]
-    fn dense_output_is_fourth_order_accurate() {
-        // Interpolated values mid-step against a tightly integrated reference.
+    fn dense_output_matches_a_tight_reference_between_steps() {
+        // Sampled (interpolated) values at tolerance 1e-8 against a tightly integrated
+        // reference: the 7th-order dense output adds nothing visible to the step error.
         let net = fig2(vec![0.6, 0.5, 0.7, 0.1, 0.8, 0.3], 1e-4);
         let x0 = initial_state(6, 0, 1e-4);
         let loose = Tolerances::uniform(1e-8);
@@ -384,6 +385,7 @@ mod tests {
                 worst = worst.max(((p - q) / q).abs());
             }
         }
-        assert!(worst < 1e-5, "relative dense-output error {worst}");
+        // Measured 2.3e-8 (the step error of tolerance 1e-8 accumulated over ~3 periods).
+        assert!(worst < 1e-7, "relative dense-output error {worst}");
     }
 }
