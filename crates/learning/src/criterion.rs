@@ -136,11 +136,11 @@ impl EdgeRegression {
 /// The decision "edge j → σ(j) is the teacher's": `residual ≤ threshold`.
 ///
 /// The threshold is absolute, not relative (1 − r² looks scale-free but is 0/0 once γ_j has
-/// converged). Measured with `examples/edge_margins.rs` over random teachers (crate docs,
-/// "Edge criterion: measured margins"): noise-free, true edges stay below ~1e-9 at a sampling
-/// step of 0.125 model units (shrinking like h⁴), false edges above ~0.027/n (5e-4 at n = 50,
-/// 2.7e-4 at n = 100). The default 1e-6 sits between, 100× above the true edges at twice that
-/// step and 27× below the false edges even at n = 1000.
+/// converged). Measured with `examples/edge_margins.rs` over 100 random teachers per size (the
+/// table in the README's "The learner"): noise-free, true edges stay below ~1e-9 at a sampling
+/// step of 0.125 model units (shrinking like h⁴), false edges above ~0.025/n (5.0e-4 at n = 50,
+/// 2.5e-4 at n = 100). The default 1e-6 sits between, ~60× above the true edges at twice that
+/// step and 25× below the false edges even at n = 1000.
 ///
 /// Observation noise of standard deviation s adds about 0.4·n·s² to a true edge's residual
 /// (the noise enters γ_j through x_{σ(j)} and the integral of Σx), so the learner raises the

@@ -21,6 +21,7 @@ pub(crate) enum Level {
 }
 
 /// Shortest state for which the AVX-512 build is chosen.
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 pub(crate) const AVX512_MIN_LEN: usize = 64;
 
 /// The fastest build this CPU runs for a state of `n` neurons.
