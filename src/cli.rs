@@ -1,7 +1,7 @@
 //! The `mimic` command line: verbs, flags, exit codes (0 success, 2 bad input, 1 failed run).
 
 use crate::error::{MimicError, Result};
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use wlc::{
     CalibrateOptions, Couplings, MeasureOptions, Network, Pathway, calibrate, measure_durations,
@@ -16,6 +16,41 @@ pub struct Cli {
     pub command: Command,
 }
 
+/// What `run` and `render` share: the config, where to write, how long, how loud.
+#[derive(Debug, Args)]
+pub struct Target {
+    /// The config file.
+    pub config: PathBuf,
+    /// Output folder (default: `run.out` of the config, else `out/<config name>/`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Teacher periods to simulate (overrides `run.periods`).
+    #[arg(long)]
+    pub periods: Option<usize>,
+    /// Print nothing but errors.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl Target {
+    /// The session flags for this target.
+    fn flags(
+        &self,
+        seed: Option<u64>,
+        json: bool,
+        teacher_only: bool,
+    ) -> crate::session::RunFlags<'_> {
+        crate::session::RunFlags {
+            out: self.out.as_deref(),
+            periods: self.periods,
+            seed,
+            quiet: self.quiet,
+            json,
+            teacher_only,
+        }
+    }
+}
+
 /// The verbs.
 #[derive(Debug, Subcommand)]
 pub enum Command {
@@ -23,20 +58,12 @@ pub enum Command {
     ///
     /// Example: mimic run configs/robot-flower.toml --out out/flower
     Run {
-        /// The config file.
-        config: PathBuf,
-        /// Output folder (default: `run.out` of the config, else `out/<config name>/`).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Teacher periods to simulate (overrides `run.periods`).
-        #[arg(long)]
-        periods: Option<usize>,
+        /// Config, output folder, periods, quiet.
+        #[command(flatten)]
+        target: Target,
         /// The learner's seed (overrides `learner.seed`).
         #[arg(long)]
         seed: Option<u64>,
-        /// Print nothing but errors.
-        #[arg(long)]
-        quiet: bool,
         /// Print the summary as JSON on stdout.
         #[arg(long)]
         json: bool,
@@ -45,17 +72,9 @@ pub enum Command {
     ///
     /// Example: mimic render configs/audio-melody.toml --out out/melody-teacher
     Render {
-        /// The config file.
-        config: PathBuf,
-        /// Output folder.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Teacher periods to render.
-        #[arg(long)]
-        periods: Option<usize>,
-        /// Print nothing but errors.
-        #[arg(long)]
-        quiet: bool,
+        /// Config, output folder, periods, quiet.
+        #[command(flatten)]
+        target: Target,
     },
     /// Validate a config without running it.
     ///
@@ -367,40 +386,12 @@ fn play_command(path: &std::path::Path) -> Result<()> {
 pub fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run {
-            config,
-            out,
-            periods,
-            seed,
-            quiet,
-            json,
-        } => crate::session::run_command_with(
-            &config,
-            &crate::session::RunFlags {
-                out: out.as_deref(),
-                periods,
-                seed,
-                quiet,
-                json,
-                teacher_only: false,
-            },
-        ),
-        Command::Render {
-            config,
-            out,
-            periods,
-            quiet,
-        } => crate::session::run_command_with(
-            &config,
-            &crate::session::RunFlags {
-                out: out.as_deref(),
-                periods,
-                seed: None,
-                quiet,
-                json: false,
-                teacher_only: true,
-            },
-        ),
+        Command::Run { target, seed, json } => {
+            crate::session::run_command_with(&target.config, &target.flags(seed, json, false))
+        }
+        Command::Render { target } => {
+            crate::session::run_command_with(&target.config, &target.flags(None, false, true))
+        }
         Command::Check { config } => crate::config::Config::load(&config).map(|cfg| {
             println!("{}: ok ({} motifs)", cfg.path.display(), cfg.n());
         }),

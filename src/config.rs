@@ -686,43 +686,43 @@ fn validate_backend(src: &Source, raw: &Spanned<RawBackend>, n: usize) -> Result
     let defaults = motifs_robot::Platform::default();
     let platform = match &b.platform {
         None => defaults,
-        Some(p) => motifs_robot::Platform {
-            wheel_radius: motifs_robot::units::Meters(scalar(
-                src,
-                "backend.platform.wheel_radius_m",
-                &p.wheel_radius_m,
-                defaults.wheel_radius.value(),
-                pos,
-                "a length > 0 m",
-            )?),
-            wheel_separation: motifs_robot::units::Meters(scalar(
-                src,
-                "backend.platform.wheel_separation_m",
-                &p.wheel_separation_m,
-                defaults.wheel_separation.value(),
-                pos,
-                "a length > 0 m",
-            )?),
-            max_speed: motifs_robot::units::MetersPerSecond(scalar(
-                src,
-                "backend.platform.max_speed_mps",
-                &p.max_speed_mps,
-                defaults.max_speed.value(),
-                pos,
-                "a speed > 0 m/s",
-            )?),
-            max_turn_rate: motifs_robot::units::RadiansPerSecond(
-                scalar(
-                    src,
-                    "backend.platform.max_turn_rate_deg_s",
-                    &p.max_turn_rate_deg_s,
-                    defaults.max_turn_rate.value().to_degrees(),
-                    pos,
-                    "a rate > 0 °/s",
-                )?
-                .to_radians(),
-            ),
-        },
+        Some(p) => {
+            // Every platform quantity is a positive finite number, defaulting to the Pioneer's.
+            let positive = |key: &str, v: &Option<Spanned<f64>>, default: f64, allowed: &str| {
+                let key = format!("backend.platform.{key}");
+                scalar(src, &key, v, default, pos, allowed)
+            };
+            use motifs_robot::units::{Meters, MetersPerSecond, RadiansPerSecond};
+            motifs_robot::Platform {
+                wheel_radius: Meters(positive(
+                    "wheel_radius_m",
+                    &p.wheel_radius_m,
+                    defaults.wheel_radius.value(),
+                    "a length > 0 m",
+                )?),
+                wheel_separation: Meters(positive(
+                    "wheel_separation_m",
+                    &p.wheel_separation_m,
+                    defaults.wheel_separation.value(),
+                    "a length > 0 m",
+                )?),
+                max_speed: MetersPerSecond(positive(
+                    "max_speed_mps",
+                    &p.max_speed_mps,
+                    defaults.max_speed.value(),
+                    "a speed > 0 m/s",
+                )?),
+                max_turn_rate: RadiansPerSecond(
+                    positive(
+                        "max_turn_rate_deg_s",
+                        &p.max_turn_rate_deg_s,
+                        defaults.max_turn_rate.value().to_degrees(),
+                        "a rate > 0 °/s",
+                    )?
+                    .to_radians(),
+                ),
+            }
+        }
     };
     let Some(table) = &b.motifs else {
         return src.error(

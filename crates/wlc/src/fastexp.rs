@@ -57,12 +57,6 @@ pub fn exp_fused(u: f64) -> f64 {
     exp_with::<true>(u)
 }
 
-/// `a · b + c`, fused or not.
-#[inline(always)]
-fn mul_add<const FUSED: bool>(a: f64, b: f64, c: f64) -> f64 {
-    if FUSED { a.mul_add(b, c) } else { a * b + c }
-}
-
 #[inline(always)]
 fn exp_with<const FUSED: bool>(u: f64) -> f64 {
     exp_pair::<FUSED>(u).0
@@ -73,7 +67,7 @@ fn exp_with<const FUSED: bool>(u: f64) -> f64 {
 /// division, the slowest vector instruction).
 #[inline(always)]
 fn exp_pair<const FUSED: bool>(u: f64) -> (f64, f64) {
-    let fma = mul_add::<FUSED>;
+    let fma = crate::simd::mul_add::<FUSED>;
     let u = u.clamp(RANGE.0, RANGE.1);
     let t = u * LOG2E + ROUND;
     let k = t - ROUND;

@@ -40,3 +40,10 @@ pub(crate) fn level(n: usize) -> Level {
     let _ = n;
     Level::Baseline
 }
+
+/// `a · b + c`: one rounding when `FUSED` (the AVX2 and AVX-512 builds, compiled with FMA),
+/// two otherwise (the baseline build, where a fused multiply-add would be a library call).
+#[inline(always)]
+pub(crate) fn mul_add<const FUSED: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FUSED { a.mul_add(b, c) } else { a * b + c }
+}

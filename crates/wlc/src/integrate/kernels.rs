@@ -2,6 +2,8 @@
 //! straight, vectorisable pass: the number of terms is a const generic, so the inner sum is
 //! unrolled, and `FUSED` selects fused multiply-adds for builds on CPUs that have them.
 
+use crate::simd::mul_add;
+
 /// The stage slices `ks[idx[m]]`, each cut to length `n` (which lets the compiler drop the
 /// bounds checks inside the loops).
 #[inline(always)]
@@ -11,12 +13,6 @@ pub(super) fn views<'a, const M: usize>(
     n: usize,
 ) -> [&'a [f64]; M] {
     std::array::from_fn(|m| &ks[idx[m]][..n])
-}
-
-/// `a · b + c`, fused or not.
-#[inline(always)]
-fn mul_add<const FUSED: bool>(a: f64, b: f64, c: f64) -> f64 {
-    if FUSED { a.mul_add(b, c) } else { a * b + c }
 }
 
 /// `Σ_m a_m k_m[i]`.

@@ -209,7 +209,7 @@ pub struct Solver<S: LogSystem> {
     fsal_pending: bool,
     scratch_u: Vec<f64>,
     scratch_x: Vec<f64>,
-    scale: Vec<f64>,
+    inv_scale: Vec<f64>,
     t_prev: f64,
     h_prev: f64,
     dense: RefCell<Dense>,
@@ -285,7 +285,7 @@ impl<S: LogSystem> Solver<S> {
             fsal_pending: false,
             scratch_u: zeros(),
             scratch_x: zeros(),
-            scale: zeros(),
+            inv_scale: zeros(),
             u_prev: u.clone(),
             u_new: zeros(),
             t_prev: t0,
@@ -430,13 +430,14 @@ impl<S: LogSystem> Solver<S> {
     fn step_towards_inline<const FUSED: bool>(&mut self, t_limit: f64) -> Result<f64> {
         let (expo, beta, fac_min, fac_max) = self.method.control();
         let mut h = self.h.min(self.tol.max_step);
+        let remaining = t_limit - self.t;
+        if remaining <= 0.0 {
+            return Ok(self.t);
+        }
+        // Once per call: rejected attempts leave `t` and stage 0 as they were.
+        self.start_step();
         let mut last_reject = false;
         loop {
-            let remaining = t_limit - self.t;
-            if remaining <= 0.0 {
-                return Ok(self.t);
-            }
-            self.start_step();
             // A step that would stop a hair short of the limit goes all the way, so that no
             // sliver of a step (below the underflow threshold) is left over.
             let clipped = h * (1.0 + 1e-10) >= remaining;
@@ -522,9 +523,9 @@ impl<S: LogSystem> Solver<S> {
         self.stage::<FUSED, _>(6, h, &WEIGHTS);
         self.u_new.copy_from_slice(&self.scratch_u);
         let (atol, rtol) = (self.tol.atol, self.tol.rtol);
-        inverse_error_scale(&mut self.scale, &self.u, &self.u_new, atol, rtol);
+        inverse_error_scale(&mut self.inv_scale, &self.u, &self.u_new, atol, rtol);
         let ks = views(&self.k, &ERROR.0, n);
-        let sum = scaled_square_sum::<FUSED, 6>(&mut self.scratch_u, &self.scale, &ERROR.1, ks);
+        let sum = scaled_square_sum::<FUSED, 6>(&mut self.scratch_u, &self.inv_scale, &ERROR.1, ks);
         h.abs() * (sum / n as f64).sqrt()
     }
 
@@ -548,8 +549,8 @@ impl<S: LogSystem> Solver<S> {
         let (idx, b) = &WEIGHTS;
         combine::<FUSED, 8>(&mut self.u_new, &self.u, h, b, views(&self.k, idx, n));
         let (atol, rtol) = (self.tol.atol, self.tol.rtol);
-        inverse_error_scale(&mut self.scale, &self.u, &self.u_new, atol, rtol);
-        let (scale, scratch) = (&self.scale, &mut self.scratch_u);
+        inverse_error_scale(&mut self.inv_scale, &self.u, &self.u_new, atol, rtol);
+        let (scale, scratch) = (&self.inv_scale, &mut self.scratch_u);
         let ks = views(&self.k, &ERROR_5.0, n);
         let err5 = scaled_square_sum::<FUSED, 8>(scratch, scale, &ERROR_5.1, ks);
         let ks = views(&self.k, &ERROR_3.0, n);
