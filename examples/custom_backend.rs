@@ -1,101 +1,213 @@
-//! A new motif backend in one file: a strip of LEDs printed as text, one LED per motif, lit
-//! while its neuron is the most active. A learner watches a teacher's network and its strip
-//! comes to blink like the teacher's.
+//! A new motif backend in one file, plugged into the whole `mimic` command line: a strip of
+//! LEDs printed as text, one LED per motif, lit while its neuron is the most active. Configs
+//! name it `[backend] kind = "led"` with keys of its own; `mimic run` then writes the summary,
+//! the report, the pictures and the strip's own `strip.txt`.
 //!
-//! `cargo run --release --example custom_backend`
+//! `cargo run --release --example custom_backend -- run configs/custom-led.toml --out out/led`
 
-use learning::{Learner, LearnerConfig};
-use wlc::{Couplings, Motifs, Network, Pathway, Solver, Tolerances, initial_state};
+use mimic::engine::config::{BackendTable, ConfigError};
+use mimic::engine::plugin::{Backend, Plugin, RunFacts, Section, Stage, StageSetup};
+use mimic::engine::{OutputDir, WriteError};
+use mimic::wlc::{DynMotifs, Motifs, argmax};
+use serde::Deserialize;
+use toml::Spanned;
 
-/// The backend: which LED is lit at each tick.
+/// The device: which LED is lit at each tick.
+#[derive(Debug, Clone, PartialEq)]
 struct LedStrip {
-    leds: usize,
+    cfg: LedConfig,
     frames: Vec<String>,
 }
 
 impl Motifs for LedStrip {
-    /// The behaviour is the list of frames, e.g. "..#...".
+    /// The behaviour is the list of frames, e.g. "..#..".
     type Behaviour = Vec<String>;
 
     fn motif_count(&self) -> usize {
-        self.leds
+        self.cfg.leds
     }
 
-    /// One frame per call: light the motif of the most active neuron (paper eq. 24).
+    /// One frame per tick: light the motif of the most active neuron (paper eq. 24).
     fn advance(&mut self, x: &[f64], _dt: f64) {
-        let on = wlc::argmax(x);
-        self.frames.push(
-            (0..self.leds)
-                .map(|j| if j == on { '#' } else { '.' })
-                .collect(),
-        );
+        let on = argmax(x);
+        let (lit, dark) = (self.cfg.on, self.cfg.off);
+        let frame = (0..self.cfg.leds)
+            .map(|j| if j == on { lit } else { dark })
+            .collect();
+        self.frames.push(frame);
     }
 
     fn behaviour(&self) -> &Vec<String> {
         &self.frames
     }
 
-    /// Ten frames per second of behaviour.
     fn sample_rate_hz(&self) -> f64 {
-        10.0
+        self.cfg.rate_hz
+    }
+
+    fn reset(&mut self) {
+        self.frames.clear();
     }
 }
 
-fn main() -> Result<(), wlc::WlcError> {
-    // The teacher: 5 LEDs blinking in the order 1 → 4 → 2 → 5 → 3, one unit of model time = 0.1 s.
-    let (n, epsilon, scale) = (5, 1e-4, 0.1);
-    let teacher = Network::new(
-        Pathway::from_order(&[1, 4, 2, 5, 3])?,
-        Couplings::teacher(vec![0.3, 0.6, 0.45, 0.2, 0.7])?,
-        epsilon,
-    )?;
-    let mut solver = Solver::new(
-        teacher,
-        0.0,
-        &initial_state(n, 0, epsilon),
-        Tolerances::default(),
-    )?;
-    // The learner knows nothing: wiring 1 → 2 → … → 5, couplings γ0 = 1.
-    let mut learner = Learner::new(LearnerConfig::new(epsilon, vec![1.0; n]))?;
-    let mut teacher_strip = LedStrip {
-        leds: n,
-        frames: Vec::new(),
-    };
-    let mut learner_strip = LedStrip {
-        leds: n,
-        frames: Vec::new(),
-    };
+/// The validated `[backend]` table: `on`, `off` (one character each), `rate_hz`.
+#[derive(Debug, Clone, PartialEq)]
+struct LedConfig {
+    leds: usize,
+    on: char,
+    off: char,
+    rate_hz: f64,
+}
 
-    // Drive both strips at their own rate; the learner sees the teacher's activity 100× a second.
-    let mut x = vec![0.0; n];
-    let dt = 1.0 / teacher_strip.sample_rate_hz();
-    let seconds = 120.0;
-    for k in 0..(seconds * 100.0) as usize {
-        let t = k as f64 * 0.01;
-        solver.sample(t / scale, &mut x)?;
-        learner.observe(t / scale, &x)?;
-        if k % 10 == 0 {
-            teacher_strip.advance(&x, dt);
-            let y = learner.own_activity().unwrap_or_else(|| vec![0.0; n]);
-            learner_strip.advance(&y, dt);
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)]
+struct RawLed {
+    kind: String,
+    on: Option<Spanned<String>>,
+    off: Option<Spanned<String>>,
+    rate_hz: Option<Spanned<f64>>,
+}
+
+/// The plug-in: `[backend] kind = "led"`.
+struct LedPlugin;
+
+impl Plugin for LedPlugin {
+    fn kind(&self) -> &'static str {
+        "led"
+    }
+
+    fn configure(&self, table: &BackendTable<'_>) -> Result<Box<dyn Backend>, ConfigError> {
+        table.allow_keys("backend", &["kind", "on", "off", "rate_hz"], "an LED key")?;
+        let raw = table.deserialize::<RawLed>()?;
+        let src = table.source;
+        let glyph = |key: &str, v: &Option<Spanned<String>>, default: char| match v {
+            None => Ok(default),
+            Some(s) => match s.get_ref().chars().collect::<Vec<_>>()[..] {
+                [c] => Ok(c),
+                _ => src.error(
+                    s.span(),
+                    key,
+                    format!("{:?}: allowed one character", s.get_ref()),
+                ),
+            },
+        };
+        let b = raw.get_ref();
+        Ok(Box::new(LedConfig {
+            leds: table.motifs.unwrap_or(0),
+            on: glyph("backend.on", &b.on, '#')?,
+            off: glyph("backend.off", &b.off, '.')?,
+            rate_hz: src.scalar(
+                "backend.rate_hz",
+                &b.rate_hz,
+                10.0,
+                |v| v > 0.0 && v <= 1000.0,
+                "0 < rate ≤ 1000 Hz",
+            )?,
+        }))
+    }
+}
+
+impl Backend for LedConfig {
+    fn motif_count(&self) -> usize {
+        self.leds
+    }
+
+    fn stage(&self, setup: &StageSetup) -> Box<dyn Stage> {
+        let strip = || LedStrip {
+            cfg: self.clone(),
+            frames: Vec::new(),
+        };
+        Box::new(LedStage {
+            teacher: strip(),
+            learner: setup.learner.then(strip),
+        })
+    }
+}
+
+/// The teacher's strip and the learner's.
+struct LedStage {
+    teacher: LedStrip,
+    learner: Option<LedStrip>,
+}
+
+impl Stage for LedStage {
+    fn devices(&mut self) -> (&mut dyn DynMotifs, Option<&mut dyn DynMotifs>) {
+        (
+            &mut self.teacher,
+            self.learner.as_mut().map(|l| l as &mut dyn DynMotifs),
+        )
+    }
+
+    /// `strip.txt`: one line per tick, the teacher's strip beside the learner's; the summary
+    /// says how often they agree over the last teacher period, at the learner's best lag.
+    fn finish(
+        self: Box<Self>,
+        facts: &RunFacts,
+        out: &mut OutputDir,
+    ) -> Result<Option<Section>, WriteError> {
+        let rate = self.teacher.cfg.rate_hz;
+        let empty = Vec::new();
+        let learner = self.learner.as_ref().map_or(&empty, |l| &l.frames);
+        let mut text = String::from("t_s\tteacher\tlearner\n");
+        for (k, frame) in self.teacher.frames.iter().enumerate() {
+            let other = learner.get(k).map_or("", String::as_str);
+            text.push_str(&format!("{:.2}\t{frame}\t{other}\n", k as f64 / rate));
         }
-    }
-
-    // Print the first and the last 4 seconds side by side.
-    println!("  t (s)  teacher  learner");
-    let frames = teacher_strip.behaviour().len();
-    for k in (0..40).chain(frames - 40..frames) {
-        println!(
-            "{:7.1}  {}    {}",
-            k as f64 * dt,
-            teacher_strip.behaviour()[k],
-            learner_strip.behaviour()[k]
+        out.write("strip.txt", text.as_bytes())?;
+        // Over the last period, at the lag where the learner's strip best follows the teacher's.
+        let (teacher, window) = (
+            &self.teacher.frames,
+            (facts.period_s * rate).round() as usize,
         );
+        let m = teacher.len().min(learner.len());
+        let agree = (0..=window.min(m.saturating_sub(window)))
+            .map(|lag| {
+                (m - window..m)
+                    .filter(|&k| teacher[k - lag] == learner[k])
+                    .count() as f64
+                    / window.max(1) as f64
+            })
+            .fold(0.0, f64::max);
+        Ok(Some(Section {
+            key: "led",
+            value: serde_json::json!({
+                "frames": self.teacher.frames.len(),
+                "rate_hz": rate,
+                "agreement_last_period": agree,
+            }),
+            report: vec![(
+                "LED strips agree (last period)".into(),
+                format!("{agree:.3}"),
+            )],
+        }))
     }
-    println!(
-        "learner wiring (successors, 0-based): {:?}, phase {:?}",
-        learner.sigma(),
-        learner.phase()
-    );
-    Ok(())
+}
+
+fn main() -> std::process::ExitCode {
+    mimic::cli::main_with(mimic::Registry::default().with(LedPlugin))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The LED strip passes the same conformance suite as the robot and the sound backends.
+    #[test]
+    fn led_strip_conforms() {
+        let cfg = LedConfig {
+            leds: 5,
+            on: '#',
+            off: '.',
+            rate_hz: 10.0,
+        };
+        mimic::engine::conformance::check(
+            |_| LedStrip {
+                cfg: cfg.clone(),
+                frames: Vec::new(),
+            },
+            5,
+        )
+        .unwrap();
+    }
 }

@@ -39,8 +39,8 @@ impl Target {
         seed: Option<u64>,
         json: bool,
         teacher_only: bool,
-    ) -> crate::session::RunFlags<'_> {
-        crate::session::RunFlags {
+    ) -> crate::command::RunFlags<'_> {
+        crate::command::RunFlags {
             out: self.out.as_deref(),
             periods: self.periods,
             seed,
@@ -344,8 +344,7 @@ fn sweep_command(
         || "sweep.csv".to_string(),
         |s| s.to_string_lossy().into_owned(),
     );
-    crate::output::OutputDir::create(parent)?
-        .write(&name, crate::sweep::rows_csv(&rows).as_bytes())?;
+    engine::OutputDir::create(parent)?.write(&name, crate::sweep::rows_csv(&rows).as_bytes())?;
     print!("{}", crate::sweep::table(&rows, &sizes));
     if !quiet {
         println!("wrote {}", out.display());
@@ -356,7 +355,7 @@ fn sweep_command(
 #[cfg(feature = "playback")]
 fn play_command(path: &std::path::Path) -> Result<()> {
     let cfg = crate::config::Config::load(path)?;
-    if !matches!(cfg.backend, crate::config::Backend::Audio(_)) {
+    if cfg.backend.as_ref().is_none_or(|b| b.kind != "audio") {
         return Err(MimicError::Flag {
             flag: "play",
             message: format!(
@@ -382,19 +381,37 @@ fn play_command(path: &std::path::Path) -> Result<()> {
     Ok(())
 }
 
-/// Run the CLI; returns the process exit status.
+/// Run the CLI with the default plug-ins; returns the process exit status.
 pub fn main() -> std::process::ExitCode {
+    main_with(crate::Registry::default())
+}
+
+/// Run the CLI with the plug-ins of `registry`: a binary of one's own that knows one's own
+/// backend kinds (see `examples/custom_backend.rs`).
+///
+/// ```no_run
+/// fn main() -> std::process::ExitCode {
+///     mimic::cli::main_with(mimic::Registry::default())
+/// }
+/// ```
+pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { target, seed, json } => {
-            crate::session::run_command_with(&target.config, &target.flags(seed, json, false))
-        }
-        Command::Render { target } => {
-            crate::session::run_command_with(&target.config, &target.flags(None, false, true))
-        }
-        Command::Check { config } => crate::config::Config::load(&config).map(|cfg| {
-            println!("{}: ok ({} motifs)", cfg.path.display(), cfg.n());
-        }),
+        Command::Run { target, seed, json } => crate::command::run_command_with(
+            &target.config,
+            &target.flags(seed, json, false),
+            &registry,
+        ),
+        Command::Render { target } => crate::command::run_command_with(
+            &target.config,
+            &target.flags(None, false, true),
+            &registry,
+        ),
+        Command::Check { config } => crate::config::Config::load_with(&config, &registry)
+            .and_then(|cfg| cfg.prepare().map(|_| cfg))
+            .map(|cfg| {
+                println!("{}: ok ({} motifs)", cfg.path.display(), cfg.n());
+            }),
         Command::Durations {
             order,
             alpha,

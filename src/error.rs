@@ -1,23 +1,7 @@
 //! Errors of the front door, split by who is at fault: the input (exit 2) or the run (exit 1).
 
+pub use engine::config::Location;
 use std::path::PathBuf;
-
-/// Where in a config file something is wrong.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Location {
-    /// The file.
-    pub file: PathBuf,
-    /// 1-based line.
-    pub line: usize,
-    /// 1-based column.
-    pub column: usize,
-}
-
-impl std::fmt::Display for Location {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}:{}:{}", self.file.display(), self.line, self.column)
-    }
-}
 
 /// Everything `mimic` reports to its user.
 #[derive(Debug, thiserror::Error)]
@@ -87,6 +71,54 @@ pub enum MimicError {
         /// Why.
         source: std::io::Error,
     },
+    /// A backend that does not fit the run (its motif count, its rate).
+    #[error(transparent)]
+    Engine(engine::EngineError),
+}
+
+impl From<engine::config::ConfigError> for MimicError {
+    fn from(e: engine::config::ConfigError) -> Self {
+        match e {
+            engine::config::ConfigError::Value {
+                location,
+                key,
+                message,
+            } => MimicError::Config {
+                location,
+                key,
+                message,
+            },
+            engine::config::ConfigError::Syntax { location, message } => {
+                MimicError::Syntax { location, message }
+            }
+            other => MimicError::Syntax {
+                location: Location {
+                    file: PathBuf::new(),
+                    line: 0,
+                    column: 0,
+                },
+                message: other.to_string(),
+            },
+        }
+    }
+}
+
+impl From<engine::WriteError> for MimicError {
+    fn from(e: engine::WriteError) -> Self {
+        MimicError::Write {
+            path: e.path,
+            source: e.source,
+        }
+    }
+}
+
+impl From<engine::EngineError> for MimicError {
+    fn from(e: engine::EngineError) -> Self {
+        match e {
+            engine::EngineError::Network(w) => MimicError::Network(w),
+            other => MimicError::Engine(other),
+        }
+    }
 }
 
 impl MimicError {
@@ -98,7 +130,10 @@ impl MimicError {
             | MimicError::Read { .. }
             | MimicError::Infeasible { .. }
             | MimicError::Flag { .. } => 2,
-            MimicError::Network(_) | MimicError::Write { .. } | MimicError::NotLearned { .. } => 1,
+            MimicError::Network(_)
+            | MimicError::Write { .. }
+            | MimicError::NotLearned { .. }
+            | MimicError::Engine(_) => 1,
         }
     }
 }

@@ -1,7 +1,7 @@
-//! The pictures of a run, built from its recordings (SVG via [`crate::plot`]).
+//! The pictures of a run, built from its recordings (SVG via [`engine::plot`]).
 
-use crate::plot::{Chart, Interval, Series, color, figure};
-use crate::teacher::Recording;
+use crate::recorder::Recording;
+use engine::plot::{Chart, Interval, Series, color, figure};
 
 /// Winner intervals of a recording as coloured stripe segments (paper Fig. 2B, bottom).
 pub fn stripe(rec: &Recording, n: usize, end_s: f64) -> Vec<Interval> {
@@ -226,7 +226,7 @@ pub fn graph_svg(n: usize, reports: &[learning::IterationReport]) -> String {
                 svg,
                 r#"<text x="{cx:.1}" y="{:.1}" font-size="10" text-anchor="middle">{}</text>"#,
                 oy + ph - 40.0 + 12.0 * line as f64,
-                crate::plot::escape(&text)
+                engine::plot::escape(&text)
             );
         }
     }

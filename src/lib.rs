@@ -1,9 +1,11 @@
 //! # mimic — one machine learns a sequence of behaviours by watching another
 //!
 //! The front door of the workspace: a TOML config ([`config`]) describes a teacher (and a
-//! learner), [`session`] wires them, [`cli`] is the `mimic` command line. The science lives
-//! in the crates [`wlc`] (the decision network) and `learning`; behaviours in
-//! `motifs-robot` and `motifs-audio`.
+//! learner) and names a backend from the [`Registry`] of plug-ins; [`session`] wires them into
+//! the [`engine`]'s run and writes the outputs; [`cli`] is the `mimic` command line, which a
+//! third party rebuilds with plug-ins of its own ([`cli::main_with`]). The science lives in the
+//! crates [`wlc`] (the decision network) and `learning`; behaviours in `motifs-robot` and
+//! `motifs-audio`.
 //!
 //! ```
 //! use mimic::config::Config;
@@ -20,22 +22,22 @@
 // `!(v > 0.0)` is deliberate throughout: unlike `v <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod audio_run;
 pub mod cli;
+pub mod command;
 pub mod config;
 pub mod error;
 pub mod figures;
 pub mod metrics;
-pub mod output;
-pub mod pair;
 #[cfg(feature = "playback")]
 pub mod playback;
-pub mod plot;
-pub mod recording;
+pub mod recorder;
+pub mod registry;
 pub mod report;
-pub mod robot_run;
 pub mod session;
+pub mod summary;
 pub mod sweep;
 pub mod teacher;
 
+pub use engine;
+pub use registry::Registry;
 pub use wlc;

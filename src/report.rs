@@ -1,7 +1,7 @@
 //! `report.html`: one self-contained page with a run's pictures and numbers.
 
-use crate::plot::escape;
-use crate::session::Summary;
+use crate::summary::Summary;
+use engine::plot::escape;
 use std::fmt::Write;
 
 fn row(out: &mut String, key: &str, value: String) {
@@ -91,27 +91,8 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)]) -> String {
             format!("{:.3e}, {:?}", tm.max_gamma_error, tm.periods_to_1e_3),
         );
     }
-    if let Some(m) = &s.metric {
-        row(
-            &mut t,
-            "D at each period (1/m)",
-            m.distance_at_period
-                .iter()
-                .map(|d| d.map_or("—".into(), |v| format!("{v:.3}")))
-                .collect::<Vec<_>>()
-                .join(", "),
-        );
-        row(&mut t, "D noise floor", format!("{:.3}", m.noise_floor));
-    }
-    if let Some(a) = &s.audio {
-        row(
-            &mut t,
-            "heard in learner_converged.wav",
-            format!(
-                "{:?} / {:?}",
-                a.learner_converged_order, a.learner_converged_duration_errors
-            ),
-        );
+    for (label, value) in &s.backend_report {
+        row(&mut t, label, value.clone());
     }
     if let Some(r) = &s.recording {
         row(&mut t, "recording", format!("{} — {}", r.file, r.why));

@@ -1,9 +1,10 @@
 //! `mimic sweep`: Theorem 3 and Theorem 1 over many random teachers, in parallel.
 
 use crate::error::{MimicError, Result};
-use crate::output::csv;
+use engine::csv;
+use engine::{WatchOptions, watch};
 use indicatif::{ProgressBar, ProgressStyle};
-use learning::{LearnerConfig, WatchOptions, watch};
+use learning::LearnerConfig;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -64,8 +65,7 @@ pub fn one_teacher(n: usize, seed: u64, opts: &SweepOptions) -> Result<SweepRow>
     let teacher = Network::new(pathway, Couplings::teacher(alpha)?, opts.epsilon)?;
     let period = measure_durations(&teacher, &MeasureOptions::default())?.period;
     let first = rng.random_range(0..n);
-    let mut cfg = LearnerConfig::new(opts.epsilon, gamma0);
-    cfg.own_network = false;
+    let cfg = LearnerConfig::new(opts.epsilon, gamma0);
     let watch_opts = WatchOptions {
         dt: opts.dt,
         ..Default::default()

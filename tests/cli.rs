@@ -389,6 +389,24 @@ fn robot_flower_learns_the_order_and_writes_paths_and_distance() {
         learner.lines().count(),
         "same time grid"
     );
+    // `render` drives the teacher's robot exactly as `run` does.
+    let alone = temp_dir("flower-render");
+    let o = mimic(&[
+        "render",
+        "configs/robot-flower.toml",
+        "--periods",
+        "8",
+        "--quiet",
+        "--out",
+        alone.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(alone.join("teacher_path.csv")).unwrap(),
+        csv.as_bytes(),
+        "render and run give the same teacher path"
+    );
+    assert!(!alone.join("learner_path.csv").exists());
 }
 
 #[test]
@@ -459,6 +477,21 @@ fn audio_melody_copies_order_and_rhythm_and_writes_wavs() {
     }
     let wav = motifs_audio::wav::read(&out.join("teacher.wav")).unwrap();
     assert_eq!((wav.sample_rate, wav.channels), (44100, 1));
+    // `render` plays the teacher's synthesiser exactly as `run` does: the same bytes.
+    let alone = temp_dir("melody-render");
+    let o = mimic(&[
+        "render",
+        "configs/audio-melody.toml",
+        "--quiet",
+        "--out",
+        alone.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(alone.join("teacher.wav")).unwrap(),
+        std::fs::read(out.join("teacher.wav")).unwrap(),
+        "render and run give the same teacher.wav"
+    );
 }
 
 #[test]
@@ -518,7 +551,7 @@ fn bad_audio_configs_exit_2() {
                 tone("440.0"),
                 tone("330.0")
             ),
-            "backend.motifs[2].speed_mps is not an audio motif key",
+            "backend.motifs[2].speed_mps: not an audio motif key: allowed kind, hz,",
         ),
         (
             format!(
@@ -587,4 +620,65 @@ fn report_render_and_seed() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--seed: the config has no [learner]"));
+}
+
+/// The binary of `examples/custom_backend.rs`, built by `cargo test` beside the test binaries.
+fn custom_backend() -> Command {
+    let exe = std::env::current_exe().unwrap();
+    let dir = exe.parent().unwrap().parent().unwrap().join("examples");
+    let mut cmd = Command::new(dir.join(format!("custom_backend{}", std::env::consts::EXE_SUFFIX)));
+    cmd.current_dir(env!("CARGO_MANIFEST_DIR"));
+    cmd
+}
+
+#[test]
+fn a_third_party_backend_runs_from_toml_with_every_output() {
+    let out = temp_dir("led");
+    let o = custom_backend()
+        .args(["run", "configs/custom-led.toml", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .expect("the custom_backend example is built by cargo test");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["learner"]["order"], serde_json::json!([1, 4, 2, 5, 3]));
+    assert_eq!(s["rewiring"]["converged"], true);
+    assert_eq!(s["led"]["agreement_last_period"], 1.0);
+    for f in [
+        "strip.txt",
+        "summary.json",
+        "report.html",
+        "activity.svg",
+        "learning.svg",
+        "graph.svg",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let strip = std::fs::read_to_string(out.join("strip.txt")).unwrap();
+    assert!(strip.starts_with("t_s\tteacher\tlearner\n0.00\t#....\t#....\n"));
+    // Its own keys are checked by its own plug-in, with the same located messages.
+    let dir = temp_dir("led-bad");
+    let text = std::fs::read_to_string("configs/custom-led.toml")
+        .unwrap()
+        .replace("off = \".\"", "off = \".\"\nglow = 3");
+    std::fs::write(dir.join("bad.toml"), text).unwrap();
+    let o = custom_backend()
+        .args(["check", "bad.toml"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains(
+            "bad.toml:24:1: backend.glow: not an LED key: allowed kind, on, off, rate_hz"
+        ),
+        "{}",
+        stderr(&o)
+    );
+    // The stock binary does not know the kind, and says which it knows.
+    let o = mimic(&["check", "configs/custom-led.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("\"led\" is not a backend: allowed \"robot\", \"audio\", \"none\"")
+    );
 }

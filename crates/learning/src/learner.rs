@@ -4,7 +4,7 @@ use crate::criterion::{EdgeCriterion, EdgeFit, EdgeRegression, NoiseFloor};
 use crate::period::OnsetDetector;
 use crate::rewiring::Rewiring;
 use crate::timing::TimingRule;
-use wlc::{Couplings, Network, Pathway, Solver, Tolerances, WlcError};
+use wlc::{Couplings, Network, Pathway, WlcError};
 
 /// Where the learner is in algorithm S0–S2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -32,7 +32,9 @@ pub enum Phase {
 /// | `criterion` | [`EdgeCriterion::default`] | true-edge test |
 /// | `switch_margin` | 0.05 | hysteresis of the onset detector |
 /// | `converged_tol` | 1e-4 | max \|γ_j − α̂_j\| that counts as converged |
-/// | `own_network` | true | also integrate the learner's own network y(t) |
+///
+/// The learner's own network y(t) (its behaviour) is not part of the learner: the run engine
+/// integrates it from [`Learner::sigma`] and [`Learner::gamma`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct LearnerConfig {
     /// ε of the learner's network.
@@ -47,8 +49,6 @@ pub struct LearnerConfig {
     pub switch_margin: f64,
     /// Convergence tolerance on γ.
     pub converged_tol: f64,
-    /// Integrate y(t) too.
-    pub own_network: bool,
 }
 
 impl LearnerConfig {
@@ -61,7 +61,6 @@ impl LearnerConfig {
             criterion: EdgeCriterion::default(),
             switch_margin: 0.05,
             converged_tol: 1e-4,
-            own_network: true,
         }
     }
 }
@@ -90,7 +89,8 @@ pub struct IterationReport {
 }
 
 /// The learner of paper sec. IV: watches a teacher's activity and rewires and tunes its own
-/// network.
+/// network's wiring σ and couplings γ. It is a pure observer of x(t): running the network
+/// (y(t), the learner's behaviour) is the run engine's job.
 ///
 /// ```
 /// use learning::{Learner, LearnerConfig, Phase};
@@ -119,7 +119,6 @@ pub struct Learner {
     regression: EdgeRegression,
     onsets: OnsetDetector,
     events: Vec<IterationReport>,
-    own: Option<Solver<Network>>,
     interval_start: f64,
     kappa: Option<f64>,
     last_fits: Option<Vec<EdgeFit>>,
@@ -128,7 +127,6 @@ pub struct Learner {
     tuning_periods: usize,
     noise: NoiseFloor,
     noise_sd: f64,
-    own_restarts: usize,
     converged_at: Option<f64>,
     threshold: f64,
 }
@@ -156,19 +154,12 @@ impl Learner {
                 Rewiring::from_cycle(order)
             }
         };
-        let pathway = Pathway::from_successors(wiring.sigma().to_vec())?;
-        let net = Network::new(pathway, couplings, config.epsilon)?;
-        let own = if config.own_network {
-            let first = config.initial_order.as_ref().map_or(0, |o| o[0]);
-            Some(Solver::new(
-                net,
-                0.0,
-                &wlc::initial_state(n, first, config.epsilon),
-                Tolerances::default(),
-            )?)
-        } else {
-            None
-        };
+        // Validates ε and γ0 as the learner's network would see them.
+        Network::new(
+            Pathway::from_successors(wiring.sigma().to_vec())?,
+            couplings,
+            config.epsilon,
+        )?;
         Ok(Self {
             timing: TimingRule::new(config.gamma0.clone(), config.epsilon),
             regression: EdgeRegression::new(n),
@@ -177,7 +168,6 @@ impl Learner {
             wiring,
             confirmed: vec![false; n],
             events: Vec::new(),
-            own,
             interval_start: 0.0,
             kappa: None,
             last_fits: None,
@@ -186,7 +176,6 @@ impl Learner {
             tuning_periods: 0,
             noise: NoiseFloor::default(),
             noise_sd: 0.0,
-            own_restarts: 0,
             converged_at: None,
             threshold: config.criterion.threshold,
             config,
@@ -248,12 +237,6 @@ impl Learner {
         self.noise_sd
     }
 
-    /// How often the learner's own network had to be restarted because extreme γ made it too
-    /// stiff to integrate (see [`Learner::observe`]).
-    pub fn own_restarts(&self) -> usize {
-        self.own_restarts
-    }
-
     /// When the learner first judged itself converged (model time), from its own estimates.
     pub fn converged_at(&self) -> Option<f64> {
         self.converged_at
@@ -274,16 +257,21 @@ impl Learner {
         &self.events
     }
 
-    /// The learner's own activity y(t) at the last observation, when it runs its network.
-    pub fn own_activity(&self) -> Option<Vec<f64>> {
-        self.own.as_ref().map(|s| s.x())
+    /// ε of the learner's network.
+    pub fn epsilon(&self) -> f64 {
+        self.config.epsilon
+    }
+
+    /// The first neuron of σ0 (0-based): the one the learner's own network starts on.
+    pub fn first_neuron(&self) -> usize {
+        self.config.initial_order.as_ref().map_or(0, |o| o[0])
     }
 
     /// Feed one observation `x` of the teacher at time `t` (model units, increasing). Returns
     /// the report of an interval that ended with this sample.
     ///
     /// # Errors
-    /// A non-finite observation, or a failure of the learner's own network.
+    /// An observation of the wrong length or with a non-finite value.
     pub fn observe(&mut self, t: f64, x: &[f64]) -> Result<Option<IterationReport>, WlcError> {
         if x.len() != self.len() {
             return Err(WlcError::LengthMismatch {
@@ -312,20 +300,6 @@ impl Learner {
             && onset.is_reference
         {
             report = self.end_interval(t);
-        }
-        if let Some(own) = &mut self.own {
-            own.system_mut().set_couplings(self.timing.gamma());
-            if own.advance_to(t).is_err() {
-                // Mid-learning γ can be far outside (0, 1) and make y(t) too stiff to follow.
-                // y is the learner's behaviour, not an input of the learning rule: restart it
-                // from the saddle of its first neuron and count the restart.
-                let n = self.config.gamma0.len();
-                let y0 = wlc::initial_state(n, 0, self.config.epsilon);
-                let mut fresh = Solver::new(own.system().clone(), t, &y0, Tolerances::default())?;
-                fresh.system_mut().set_couplings(self.timing.gamma());
-                *own = fresh;
-                self.own_restarts += 1;
-            }
         }
         Ok(report)
     }
@@ -400,12 +374,6 @@ impl Learner {
             // Wrong edges (also any that stopped fitting during S2): shift and test again.
             self.wiring.shift(&omega);
             self.iterations = None;
-            if let Some(own) = &mut self.own
-                && let Ok(p) = Pathway::from_successors(self.wiring.sigma().to_vec())
-            {
-                // A permutation with a fixed point cannot drive y; keep the old wiring then.
-                let _ = own.system_mut().set_pathway(p);
-            }
             Phase::Rewiring {
                 iteration: iteration + 1,
             }

@@ -22,11 +22,9 @@ pub mod learner;
 pub mod period;
 pub mod rewiring;
 pub mod timing;
-pub mod watch;
 
 pub use criterion::{EdgeCriterion, EdgeFit, EdgeRegression, NoiseFloor};
 pub use learner::{IterationReport, Learner, LearnerConfig, Phase};
 pub use period::{Onset, OnsetDetector};
 pub use rewiring::Rewiring;
 pub use timing::TimingRule;
-pub use watch::{WatchOptions, WatchOutcome, watch};

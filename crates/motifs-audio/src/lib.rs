@@ -7,20 +7,23 @@
 //!
 //! ```
 //! use motifs_audio::{Gating, Sound, Synth, Waveform};
-//! use wlc::{drive, Couplings, Motifs, Network, Pathway, Solver, Tolerances, initial_state};
+//! use wlc::{Couplings, Motifs, Network, Pathway, initial_state};
 //! let sounds: Vec<Sound> = [262.0, 330.0, 392.0].iter().map(|&hz| Sound::tone(hz, Waveform::Sine, 22050.0)).collect();
 //! let net = Network::new(Pathway::from_order(&[1, 3, 2]).unwrap(),
 //!     Couplings::teacher(vec![0.2, 0.6, 0.8]).unwrap(), 1e-4).unwrap();
-//! let mut solver = Solver::new(net, 0.0, &initial_state(3, 0, 1e-4), Tolerances::default()).unwrap();
 //! let mut synth = Synth::new(sounds, Gating::Argmax { crossfade_s: 0.01 }, 44100.0);
-//! drive(&mut solver, &mut synth, 2.0, 0.05).unwrap();
+//! engine::perform(net, &initial_state(3, 0, 1e-4), &mut synth, 2.0, 0.05).unwrap();
 //! assert_eq!(synth.behaviour().len(), 88200);
 //! ```
 #![warn(missing_docs)]
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod config;
 pub mod listen;
+pub mod stage;
 pub mod synth;
 pub mod wav;
 
+pub use config::AudioConfig;
+pub use stage::{AudioPlugin, AudioSummary, SynthStage};
 pub use synth::{Gating, Sound, Synth, Waveform};

@@ -134,6 +134,39 @@ pub fn activity(
     Ok(trace)
 }
 
+/// The listener as a [`wlc::ReadActivity`]: reads audio made with `sounds` back into x̂(t).
+///
+/// ```
+/// use motifs_audio::listen::Listener;
+/// use motifs_audio::wav::Audio;
+/// use motifs_audio::{Gating, Sound, Synth, Waveform};
+/// use wlc::{Motifs, ReadActivity};
+/// let sounds = vec![Sound::tone(440.0, Waveform::Sine, 8000.0), Sound::tone(660.0, Waveform::Sine, 8000.0)];
+/// let mut synth = Synth::new(sounds.clone(), Gating::Amplitude, 16000.0);
+/// for _ in 0..500 { synth.advance(&[0.1, 0.9], 0.001); }
+/// let audio = Audio::mono(16000, synth.behaviour().clone());
+/// let trace = Listener { sounds }.read_activity(&audio).unwrap();
+/// assert!(trace.x[10][1] > 0.8);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Listener {
+    /// The motif sounds to listen for, motif 1 first.
+    pub sounds: Vec<Sound>,
+}
+
+impl wlc::ReadActivity for Listener {
+    type Behaviour = crate::wav::Audio;
+
+    fn read_activity(&self, audio: &crate::wav::Audio) -> wlc::Result<ActivityTrace> {
+        activity(&audio.to_mono(), audio.sample_rate as f64, &self.sounds).map_err(|e| {
+            wlc::WlcError::Unreadable {
+                what: "a recording",
+                why: e.to_string(),
+            }
+        })
+    }
+}
+
 /// One motif's stretch of a recording.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {

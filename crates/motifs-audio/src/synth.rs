@@ -165,6 +165,9 @@ struct Voice {
     clip_pos: f64,
 }
 
+/// The noise generator's state at the start (and after `reset`).
+const NOISE_SEED: u64 = 0x853C_49E6_748F_EA9B;
+
 /// Uniform noise in [-1, 1) (xorshift64): reproducible, no dependency.
 fn white(state: &mut u64) -> f64 {
     *state ^= *state << 13;
@@ -178,6 +181,7 @@ fn white(state: &mut u64) -> f64 {
 pub struct Synth {
     sounds: Vec<Sound>,
     voices: Vec<Voice>,
+    fresh_voices: Vec<Voice>,
     gating: Gating,
     sample_rate: f64,
     last_x: Option<Vec<f64>>,
@@ -186,13 +190,17 @@ pub struct Synth {
     samples: Vec<f32>,
     since_norm: usize,
     clock: f64,
+    control_rate_hz: f64,
 }
+
+/// How often a [`Synth`] reads the activity unless told otherwise, Hz.
+pub const DEFAULT_CONTROL_RATE_HZ: f64 = 1000.0;
 
 impl Synth {
     /// One sound per motif, rendered at `sample_rate` Hz.
     pub fn new(sounds: Vec<Sound>, gating: Gating, sample_rate: f64) -> Self {
         let nyquist = 0.5 * sample_rate;
-        let voices = sounds
+        let voices: Vec<Voice> = sounds
             .iter()
             .map(|s| Voice {
                 rotors: s
@@ -217,16 +225,25 @@ impl Synth {
             .collect();
         Self {
             sounds,
+            fresh_voices: voices.clone(),
             voices,
             gating,
             sample_rate,
             last_x: None,
             winner: None,
-            noise: 0x853C_49E6_748F_EA9B,
+            noise: NOISE_SEED,
             samples: Vec::new(),
             since_norm: 0,
             clock: 0.0,
+            control_rate_hz: DEFAULT_CONTROL_RATE_HZ,
         }
+    }
+
+    /// Read the activity `hz` times a second instead of [`DEFAULT_CONTROL_RATE_HZ`]: switches
+    /// land on this grid (before the crossfade).
+    pub fn with_control_rate(mut self, hz: f64) -> Self {
+        self.control_rate_hz = hz;
+        self
     }
 
     /// The sample rate, Hz.
@@ -374,16 +391,20 @@ impl wlc::Motifs for Synth {
         &self.samples
     }
 
-    /// The control rate: the activity is read 1000 times a second and the gains are
-    /// interpolated (amplitude) or crossfaded (argmax) between reads.
+    /// The control rate (default 1000 Hz): the gains are interpolated (amplitude) or
+    /// crossfaded (argmax) between reads.
     fn sample_rate_hz(&self) -> f64 {
-        1000.0
+        self.control_rate_hz
     }
 
+    /// Silence, every oscillator back to phase 0, the noise generator to its first draw.
     fn reset(&mut self) {
         self.samples.clear();
         self.clock = 0.0;
         self.last_x = None;
         self.winner = None;
+        self.voices.clone_from(&self.fresh_voices);
+        self.noise = NOISE_SEED;
+        self.since_norm = 0;
     }
 }

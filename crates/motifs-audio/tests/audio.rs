@@ -3,7 +3,7 @@
 use motifs_audio::listen::{activity, rhythm, segments};
 use motifs_audio::wav::{Audio, SampleFormat, decode, encode};
 use motifs_audio::{Gating, Sound, Synth, Waveform};
-use wlc::{Couplings, Motifs, Network, Pathway, Solver, Tolerances, drive, initial_state};
+use wlc::{Couplings, Motifs, Network, Pathway, initial_state};
 
 const RATE: f64 = 44100.0;
 
@@ -21,10 +21,8 @@ fn render(sounds: Vec<Sound>, gating: Gating, seconds: f64) -> Vec<f32> {
         1e-4,
     )
     .unwrap();
-    let mut solver =
-        Solver::new(net, 0.0, &initial_state(3, 0, 1e-4), Tolerances::default()).unwrap();
     let mut synth = Synth::new(sounds, gating, RATE);
-    drive(&mut solver, &mut synth, seconds, 0.02).unwrap();
+    engine::perform(net, &initial_state(3, 0, 1e-4), &mut synth, seconds, 0.02).unwrap();
     synth.behaviour().clone()
 }
 

@@ -6,24 +6,27 @@
 //!
 //! ```
 //! use motifs_robot::{MotifKind, Platform, Robot, Selection, WheelCommand};
-//! use wlc::{drive, Couplings, Motifs, Network, Pathway, Solver, Tolerances, initial_state};
+//! use wlc::{Couplings, Motifs, Network, Pathway, initial_state};
 //! let p = Platform::default();
 //! let cmd = |k, r| WheelCommand::new(k, 0.1, r, &p).unwrap();
 //! let table = vec![cmd(MotifKind::Straight, None), cmd(MotifKind::Left, Some(0.17)), cmd(MotifKind::Right, Some(0.17))];
 //! let net = Network::new(Pathway::from_order(&[1, 3, 2]).unwrap(),
 //!     Couplings::teacher(vec![0.2, 0.6, 0.8]).unwrap(), 1e-4).unwrap();
-//! let mut solver = Solver::new(net, 0.0, &initial_state(3, 0, 1e-4), Tolerances::default()).unwrap();
 //! let mut robot = Robot::new(p, table, Selection::Argmax, 20.0);
-//! drive(&mut solver, &mut robot, 60.0, 0.4).unwrap();
+//! engine::perform(net, &initial_state(3, 0, 1e-4), &mut robot, 60.0, 0.4).unwrap();
 //! assert_eq!(robot.behaviour().len(), 1201);
 //! ```
 #![warn(missing_docs)]
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod config;
 pub mod curvature;
 pub mod pioneer;
 pub mod robot;
+pub mod stage;
 pub mod units;
 
+pub use config::RobotConfig;
 pub use pioneer::{CommandError, MotifKind, Platform, Pose, WheelCommand};
 pub use robot::{PathSample, Robot, Selection};
+pub use stage::{MetricSummary, RobotPlugin, RobotStage};

@@ -54,6 +54,7 @@ pub struct Robot {
     t: f64,
     wheel_noise: f64,
     rng: u64,
+    rng_start: u64,
 }
 
 impl Robot {
@@ -75,6 +76,7 @@ impl Robot {
             t: 0.0,
             wheel_noise: 0.0,
             rng: 0x2545_F491_4F6C_DD1D,
+            rng_start: 0x2545_F491_4F6C_DD1D,
         }
     }
 
@@ -89,6 +91,7 @@ impl Robot {
     pub fn with_wheel_noise(mut self, sd: f64, seed: u64) -> Self {
         self.wheel_noise = sd;
         self.rng = seed ^ 0x9E37_79B9_7F4A_7C15;
+        self.rng_start = self.rng;
         self
     }
 
@@ -181,8 +184,10 @@ impl Motifs for Robot {
         self.rate_hz
     }
 
+    /// Back to the start pose and the noise generator's first draw.
     fn reset(&mut self) {
         self.path.clear();
         self.t = 0.0;
+        self.rng = self.rng_start;
     }
 }

@@ -6,10 +6,7 @@ use motifs_robot::{MotifKind, PathSample, Platform, Robot, Selection, WheelComma
 use nalgebra::{Isometry2, Point2, Vector2};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use wlc::{
-    CalibrateOptions, Couplings, Motifs, Network, Pathway, Solver, Tolerances, calibrate, drive,
-    initial_state,
-};
+use wlc::{CalibrateOptions, Couplings, Motifs, Network, Pathway, calibrate, initial_state};
 
 const FLOWER: [f64; 6] = [7.0, 7.1, 4.1, 4.1, 9.4, 11.0]; // paper sec. V
 const PERIOD: f64 = 42.7;
@@ -40,10 +37,15 @@ fn path(order: &[i64], durations: &[f64], seconds: f64) -> Vec<PathSample> {
     )
     .unwrap();
     let net = Network::new(pathway, Couplings::teacher(c.alpha).unwrap(), 1e-4).unwrap();
-    let mut solver =
-        Solver::new(net, 0.0, &initial_state(6, 0, 1e-4), Tolerances::default()).unwrap();
     let mut robot = Robot::new(Platform::default(), table(), Selection::Argmax, RATE);
-    drive(&mut solver, &mut robot, seconds, c.time_scale_s).unwrap();
+    engine::perform(
+        net,
+        &initial_state(6, 0, 1e-4),
+        &mut robot,
+        seconds,
+        c.time_scale_s,
+    )
+    .unwrap();
     robot.behaviour().clone()
 }
 

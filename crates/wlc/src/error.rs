@@ -106,6 +106,14 @@ pub enum WlcError {
         /// Time of failure.
         t: f64,
     },
+    /// A behaviour that cannot be read back into an activity ([`crate::ReadActivity`]).
+    #[error("{what} cannot be read as an activity: {why}")]
+    Unreadable {
+        /// What was read.
+        what: &'static str,
+        /// Why not.
+        why: String,
+    },
     /// Calibration could not reach a target duration.
     #[error("duration {target_s} s for neuron {neuron} is unreachable: {why}")]
     UnreachableDuration {

@@ -46,6 +46,6 @@ pub use durations::{
 };
 pub use error::{Result, WlcError};
 pub use integrate::{Method, Solver, Stats, Tolerances};
-pub use motifs::{ActivityTrace, Motifs, ReadActivity, WinnerLog, drive};
+pub use motifs::{ActivityTrace, DynMotifs, Motifs, ReadActivity, WinnerLog, check_backend};
 pub use network::{Couplings, DenseNetwork, LogSystem, Network};
 pub use pathway::Pathway;

@@ -1,15 +1,13 @@
 //! The `Motifs` trait: how a backend turns network activity into behaviour.
 //!
 //! The network decides *which* motif runs and for how long; a backend decides what a motif
-//! *is* (a wheel command, a sound, a blinking LED). The two meet only here: the driver samples
-//! the activity `x(t)` at the backend's own rate and calls [`Motifs::advance`] with it and the
-//! time step in seconds. See `examples/custom_backend.rs` in the repository for a whole new
-//! backend in one file.
+//! *is* (a wheel command, a sound, a blinking LED). The two meet only here: the run engine (the
+//! `engine` crate) samples the activity `x(t)` at the backend's own rate and calls
+//! [`Motifs::advance`] with it and the time step in seconds. See `examples/custom_backend.rs`
+//! in the repository for a whole new backend in one file.
 
 use crate::durations::argmax;
-use crate::error::Result;
-use crate::integrate::Solver;
-use crate::network::LogSystem;
+use crate::error::{Result, WlcError};
 
 /// A motif backend: `n` motifs, one per neuron, driven by the activity of a network.
 ///
@@ -54,8 +52,76 @@ pub trait Motifs {
         100.0
     }
 
-    /// Forget the behaviour and start again. Default: does nothing.
+    /// Forget the behaviour and start again: after `reset()`, the same inputs must reproduce
+    /// the same behaviour bit for bit (phases, noise generators, clocks restored; checked by
+    /// the conformance suite). Default: does nothing, right only for a backend without state.
     fn reset(&mut self) {}
+}
+
+/// The object-safe twin of [`Motifs`], for backends chosen at run time (`Box<dyn DynMotifs>`):
+/// every `Motifs` is one through the blanket impl, with its behaviour reachable by
+/// [`DynMotifs::as_any`] for the code that knows the concrete type.
+///
+/// ```
+/// use wlc::{DynMotifs, Motifs, WinnerLog};
+/// let mut backends: Vec<Box<dyn DynMotifs>> = vec![Box::new(WinnerLog::new(3, 10.0))];
+/// backends[0].advance(&[0.1, 0.8, 0.1], 0.1);
+/// let log = backends[0].as_any().downcast_ref::<WinnerLog>().unwrap();
+/// assert_eq!(log.behaviour(), &vec![1]);
+/// ```
+pub trait DynMotifs {
+    /// [`Motifs::motif_count`].
+    fn motif_count(&self) -> usize;
+    /// [`Motifs::advance`].
+    fn advance(&mut self, x: &[f64], dt: f64);
+    /// [`Motifs::sample_rate_hz`].
+    fn sample_rate_hz(&self) -> f64;
+    /// [`Motifs::reset`].
+    fn reset(&mut self);
+    /// The backend itself, to recover its concrete type and behaviour.
+    fn as_any(&self) -> &dyn std::any::Any;
+}
+
+impl<M: Motifs + 'static> DynMotifs for M {
+    fn motif_count(&self) -> usize {
+        Motifs::motif_count(self)
+    }
+    fn advance(&mut self, x: &[f64], dt: f64) {
+        Motifs::advance(self, x, dt);
+    }
+    fn sample_rate_hz(&self) -> f64 {
+        Motifs::sample_rate_hz(self)
+    }
+    fn reset(&mut self) {
+        Motifs::reset(self);
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
+/// Check that a backend fits a network of `n` neurons and wants a usable rate.
+///
+/// # Errors
+/// [`WlcError::LengthMismatch`] when `motif_count() != n`, [`WlcError::ParameterOutOfRange`]
+/// for a sample rate that is not finite and positive.
+pub fn check_backend(backend: &dyn DynMotifs, n: usize) -> Result<()> {
+    if backend.motif_count() != n {
+        return Err(WlcError::LengthMismatch {
+            what: "the backend's motif table",
+            got: backend.motif_count(),
+            n,
+        });
+    }
+    let rate = backend.sample_rate_hz();
+    if !(rate > 0.0 && rate.is_finite()) {
+        return Err(WlcError::ParameterOutOfRange {
+            what: "the backend's sample_rate_hz",
+            value: rate,
+            allowed: "a finite rate > 0 Hz",
+        });
+    }
+    Ok(())
 }
 
 /// A recorded activity: samples `x[k]` at times `t[k]` (seconds).
@@ -95,38 +161,6 @@ pub trait ReadActivity {
     /// # Errors
     /// When the behaviour cannot be interpreted (wrong format, too short, …).
     fn read_activity(&self, behaviour: &Self::Behaviour) -> Result<ActivityTrace>;
-}
-
-/// Drive `backend` with the solver's activity for `seconds`, sampling at the backend's rate;
-/// `seconds_per_unit` converts model time to seconds.
-///
-/// ```
-/// use wlc::{drive, Couplings, Motifs, Network, Pathway, Solver, Tolerances, WinnerLog};
-/// let net = Network::new(Pathway::ascending(3).unwrap(),
-///     Couplings::teacher(vec![0.5; 3]).unwrap(), 1e-4).unwrap();
-/// let mut solver = Solver::new(net, 0.0, &[0.9, 0.05, 0.05], Tolerances::default()).unwrap();
-/// let mut log = WinnerLog::new(3, 10.0);
-/// drive(&mut solver, &mut log, 60.0, 0.5).unwrap();
-/// assert_eq!(log.behaviour().len(), 600);
-/// ```
-///
-/// # Errors
-/// An integrator error.
-pub fn drive<S: LogSystem, M: Motifs>(
-    solver: &mut Solver<S>,
-    backend: &mut M,
-    seconds: f64,
-    seconds_per_unit: f64,
-) -> Result<()> {
-    let dt = 1.0 / backend.sample_rate_hz();
-    let steps = (seconds / dt).round() as usize;
-    let t0 = solver.t();
-    let mut x = vec![0.0; solver.u().len()];
-    for k in 0..steps {
-        solver.sample(t0 + k as f64 * dt / seconds_per_unit, &mut x)?;
-        backend.advance(&x, dt);
-    }
-    Ok(())
 }
 
 /// The simplest backend: logs the winning motif (0-based) of every sample. Used when a config

@@ -1,8 +1,14 @@
 //! A learner watching a simulated teacher network until it has learned it: the harness behind
 //! `mimic sweep` and the Theorem 3 property tests.
 
-use crate::learner::{Learner, LearnerConfig, Phase};
-use wlc::{Network, Solver, Tolerances, WlcError};
+use crate::clock::Clock;
+use crate::error::Result;
+use crate::observation::Observation;
+use crate::observer::{Observer, StopReason};
+use crate::run::Run;
+use crate::teacher::TeacherSource;
+use learning::{IterationReport, Learner, LearnerConfig, Phase};
+use wlc::Network;
 
 /// How long and how finely to watch.
 ///
@@ -48,15 +54,54 @@ pub struct WatchOutcome {
     pub min_false_residual: f64,
 }
 
-/// Let a learner with `config` watch `teacher` from `x0`, sampled every `opts.dt`.
+/// The decision margins of S1: the largest residual accepted, the smallest rejected.
 ///
 /// ```
-/// use learning::{watch, LearnerConfig, WatchOptions};
+/// use engine::Margins;
+/// let m = Margins::default();
+/// assert_eq!((m.max_true, m.min_false), (0.0, f64::INFINITY));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Margins {
+    /// Largest residual of an accepted edge.
+    pub max_true: f64,
+    /// Smallest residual of a rejected edge.
+    pub min_false: f64,
+}
+
+impl Default for Margins {
+    fn default() -> Self {
+        Self {
+            max_true: 0.0,
+            min_false: f64::INFINITY,
+        }
+    }
+}
+
+impl Observer for Margins {
+    fn interval(&mut self, r: &IterationReport, _: &Learner) {
+        if matches!(r.phase, Phase::Rewiring { .. }) {
+            for (j, f) in r.fits.iter().enumerate() {
+                if r.wrong.iter().any(|e| e.0 == j) {
+                    self.min_false = self.min_false.min(f.residual);
+                } else {
+                    self.max_true = self.max_true.max(f.residual);
+                }
+            }
+        }
+    }
+}
+
+/// Let a learner with `config` watch `teacher` from `x0`, sampled every `opts.dt`, until its
+/// wiring is the teacher's and γ is within `opts.gamma_tol` of α, or the period budget is spent.
+///
+/// ```
+/// use engine::{watch, WatchOptions};
+/// use learning::LearnerConfig;
 /// use wlc::{Couplings, Network, Pathway, initial_state};
 /// let teacher = Network::new(Pathway::from_order(&[1, 4, 2, 3]).unwrap(),
 ///     Couplings::teacher(vec![0.3, 0.5, 0.7, 0.4]).unwrap(), 1e-4).unwrap();
-/// let mut cfg = LearnerConfig::new(1e-4, vec![0.9, 1.2, 0.2, 0.6]);
-/// cfg.own_network = false;
+/// let cfg = LearnerConfig::new(1e-4, vec![0.9, 1.2, 0.2, 0.6]);
 /// let out = watch(&teacher, &initial_state(4, 0, 1e-4), cfg, 80.0, &WatchOptions::default()).unwrap();
 /// assert!(out.wiring_correct && out.iterations.unwrap() <= 3);
 /// ```
@@ -71,55 +116,44 @@ pub fn watch(
     config: LearnerConfig,
     period: f64,
     opts: &WatchOptions,
-) -> Result<WatchOutcome, WlcError> {
+) -> Result<WatchOutcome> {
     let n = teacher.len();
     let alpha = teacher.couplings().to_vec();
     let truth = teacher.pathway().successors().to_vec();
-    let mut learner = Learner::new(config)?;
-    let mut solver = Solver::new(teacher.clone(), 0.0, x0, Tolerances::default())?;
+    let learner = Learner::new(config)?;
     let max_periods = opts.max_periods.unwrap_or(n + 40);
-    let mut x = vec![0.0; n];
-    let (mut max_true, mut min_false) = (0.0f64, f64::INFINITY);
+    let mut margins = Margins::default();
     let mut periods_to_tol = None;
-    let mut k = 0usize;
-    loop {
-        k += 1;
-        let t = k as f64 * opts.dt;
-        solver.sample(t, &mut x)?;
-        if let Some(r) = learner.observe(t, &x)? {
-            if matches!(r.phase, Phase::Rewiring { .. }) {
-                for (j, f) in r.fits.iter().enumerate() {
-                    if r.wrong.iter().any(|e| e.0 == j) {
-                        min_false = min_false.min(f.residual);
-                    } else {
-                        max_true = max_true.max(f.residual);
-                    }
-                }
-            }
-            if learner.events().len() > max_periods {
-                break;
-            }
+    let outcome = Run::new(
+        TeacherSource::network(teacher.clone(), x0)?.untracked(),
+        Clock::steps(opts.dt),
+    )
+    .learner(learner, Observation::exact())
+    .own_network(false)
+    .observer(&mut margins)
+    .stop_when(|l, s| {
+        if l.events().len() > max_periods {
+            return Some(StopReason::PeriodsDone);
         }
-        let done = matches!(learner.phase(), Phase::Tuning | Phase::Converged)
-            && learner
-                .gamma()
+        let learned = matches!(l.phase(), Phase::Tuning | Phase::Converged)
+            && l.gamma()
                 .iter()
                 .zip(&alpha)
                 .all(|(g, a)| (g - a).abs() < opts.gamma_tol);
-        if done {
-            periods_to_tol = Some(t / period);
-            break;
+        if learned {
+            periods_to_tol = Some(s.t / period);
+            return Some(StopReason::Converged);
         }
-        if t > (max_periods as f64 + 2.0) * period {
-            break;
-        }
-    }
+        (s.t > (max_periods as f64 + 2.0) * period).then_some(StopReason::PeriodsDone)
+    })
+    .run()?;
+    let learner = outcome.learner.expect("the run had a learner");
     Ok(WatchOutcome {
         iterations: learner.iterations(),
         wiring_correct: learner.sigma() == truth.as_slice(),
         periods_to_tol,
         kappa: learner.kappa(),
-        max_true_residual: max_true,
-        min_false_residual: min_false,
+        max_true_residual: margins.max_true,
+        min_false_residual: margins.min_false,
     })
 }

@@ -1,36 +1,63 @@
-//! The robot backend in a run: both robots driven by their networks, the camera that watches
-//! them, the curvature distance D(t) and the pictures (paper sec. V, Fig. 5).
+//! The robot on stage: the teacher's and the learner's robots for one run, the camera that
+//! watches them, the curvature distance D(t), and the files and pictures of a robot run (paper
+//! sec. V, Fig. 5).
 
-use crate::config::RobotBackend;
-use crate::error::Result;
-use crate::output::{OutputDir, csv};
-use crate::plot::{Chart, Series, color, escape};
-use motifs_robot::curvature::{Smoother, distance_of_paths};
-use motifs_robot::units::{Meters, Radians};
-use motifs_robot::{PathSample, Pose, Robot};
+use crate::config::RobotConfig;
+use crate::curvature::{Smoother, distance_of_paths};
+use crate::pioneer::Pose;
+use crate::robot::{PathSample, Robot};
+use crate::units::{Meters, Radians};
+use engine::plot::{Chart, Series, color, escape};
+use engine::plugin::{Backend, Plugin, RunFacts, Section, Stage, StageSetup};
+use engine::{OutputDir, WriteError, csv};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use std::fmt::Write;
-use wlc::Motifs;
+use wlc::{DynMotifs, Motifs};
 
-/// The two robots of a pair, advanced every `every`-th observation sample.
+/// The robot plug-in: `[backend] kind = "robot"`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RobotPlugin;
+
+impl Plugin for RobotPlugin {
+    fn kind(&self) -> &'static str {
+        "robot"
+    }
+
+    fn configure(
+        &self,
+        table: &engine::config::BackendTable<'_>,
+    ) -> Result<Box<dyn Backend>, engine::config::ConfigError> {
+        Ok(Box::new(RobotConfig::parse(table)?))
+    }
+}
+
+impl Backend for RobotConfig {
+    fn motif_count(&self) -> usize {
+        self.motifs.len()
+    }
+
+    fn stage(&self, setup: &StageSetup) -> Box<dyn Stage> {
+        Box::new(RobotStage::new(self, setup))
+    }
+}
+
+/// The two robots of a run: the teacher's and, with a learner, the learner's.
 #[derive(Debug, Clone)]
-pub struct RobotPair {
+pub struct RobotStage {
+    cfg: RobotConfig,
     /// The teacher's robot.
     pub teacher: Robot,
     /// The learner's robot.
-    pub learner: Robot,
-    every: usize,
-    count: usize,
-    /// False when the teacher is rendered alone (no learner path, no distance).
-    pub with_learner: bool,
+    pub learner: Option<Robot>,
+    seed: u64,
 }
 
-impl RobotPair {
-    /// Robots for `cfg`, fed at `sample_rate_hz` (decimated to the backend's control rate).
-    pub fn new(cfg: &RobotBackend, sample_rate_hz: f64, seed: u64) -> Self {
-        let every = ((sample_rate_hz / cfg.control_rate_hz).round() as usize).max(1);
+impl RobotStage {
+    /// Robots for `cfg` at its control rate; wheel noise seeded from the run's seed (the
+    /// teacher's with the seed, the learner's with seed + 1).
+    pub fn new(cfg: &RobotConfig, setup: &StageSetup) -> Self {
         let start = Pose {
             x: Meters(cfg.start[0]),
             y: Meters(cfg.start[1]),
@@ -41,28 +68,54 @@ impl RobotPair {
                 cfg.platform,
                 cfg.motifs.clone(),
                 cfg.selection,
-                sample_rate_hz / every as f64,
+                cfg.control_rate_hz,
             )
             .with_start(start)
             .with_wheel_noise(cfg.wheel_noise_mps, s)
         };
         Self {
-            teacher: make(seed),
-            learner: make(seed.wrapping_add(1)),
-            every,
-            count: 0,
-            with_learner: true,
+            cfg: cfg.clone(),
+            teacher: make(setup.seed),
+            learner: setup.learner.then(|| make(setup.seed.wrapping_add(1))),
+            seed: setup.seed,
         }
     }
+}
 
-    /// Feed one observation sample of both networks; `dt` is the sample spacing, s.
-    pub fn observe(&mut self, x: &[f64], y: &[f64], dt: f64) {
-        if self.count % self.every == 0 {
-            let step = dt * self.every as f64;
-            self.teacher.advance(x, step);
-            self.learner.advance(y, step);
-        }
-        self.count += 1;
+impl Stage for RobotStage {
+    fn devices(&mut self) -> (&mut dyn DynMotifs, Option<&mut dyn DynMotifs>) {
+        (
+            &mut self.teacher,
+            self.learner.as_mut().map(|r| r as &mut dyn DynMotifs),
+        )
+    }
+
+    fn finish(
+        self: Box<Self>,
+        facts: &RunFacts,
+        out: &mut OutputDir,
+    ) -> Result<Option<Section>, WriteError> {
+        let metric = write_robot_outputs(out, &self, facts.period_s, facts.periods, self.seed)?;
+        let report = vec![
+            (
+                "D at each period (1/m)".to_string(),
+                metric
+                    .distance_at_period
+                    .iter()
+                    .map(|d| d.map_or("—".into(), |v| format!("{v:.3}")))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            ),
+            (
+                "D noise floor".to_string(),
+                format!("{:.3}", metric.noise_floor),
+            ),
+        ];
+        Ok(Some(Section {
+            key: "metric",
+            value: serde_json::to_value(metric).unwrap_or_default(),
+            report,
+        }))
     }
 }
 
@@ -111,8 +164,8 @@ pub fn observe_path(
         .step_by(every)
         .map(|s| {
             (
-                s.pose.x.value() + noise_m * crate::pair::normal(&mut rng),
-                s.pose.y.value() + noise_m * crate::pair::normal(&mut rng),
+                s.pose.x.value() + noise_m * engine::normal(&mut rng),
+                s.pose.y.value() + noise_m * engine::normal(&mut rng),
             )
         })
         .collect();
@@ -162,18 +215,17 @@ fn motif_agreement(teacher: &[PathSample], learner: &[PathSample], window: usize
 }
 
 /// Write the paths, the distance and the picture; return the metric section.
-///
-/// # Errors
-/// An output that cannot be written.
-pub fn write_robot_outputs(
+fn write_robot_outputs(
     dir: &mut OutputDir,
-    cfg: &RobotBackend,
-    pair: &RobotPair,
+    stage: &RobotStage,
     period_s: f64,
     periods: usize,
     seed: u64,
-) -> Result<MetricSummary> {
-    let (tp, lp) = (pair.teacher.behaviour(), pair.learner.behaviour());
+) -> Result<MetricSummary, WriteError> {
+    let cfg = &stage.cfg;
+    let empty = Vec::new();
+    let tp = stage.teacher.behaviour();
+    let lp = stage.learner.as_ref().map_or(&empty, |r| r.behaviour());
     let header: Vec<String> = ["t", "x", "y", "heading", "motif"]
         .iter()
         .map(|s| s.to_string())
@@ -196,7 +248,7 @@ pub fn write_robot_outputs(
         csv(&header, rows(tp).into_iter()).as_bytes(),
     )?;
     // A teacher rendered alone has no learner path, hence no distance.
-    let with_learner = pair.with_learner;
+    let with_learner = stage.learner.is_some();
     if with_learner {
         dir.write(
             "learner_path.csv",
@@ -267,7 +319,7 @@ pub fn write_robot_outputs(
 /// Like the paper's Fig. 5: teacher and learner paths side by side in the arena, coloured by
 /// motif and fading with age, and D(t) below.
 pub fn paths_svg(
-    cfg: &RobotBackend,
+    cfg: &RobotConfig,
     teacher: &[PathSample],
     learner: &[PathSample],
     d: &[(f64, f64)],

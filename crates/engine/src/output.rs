@@ -1,8 +1,20 @@
 //! Output folder: every file is written whole or not at all (temporary file, then rename).
 
-use crate::error::{MimicError, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+
+/// An output that could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write {}: {source}", path.display())]
+pub struct WriteError {
+    /// The file or folder.
+    pub path: PathBuf,
+    /// Why.
+    pub source: std::io::Error,
+}
+
+/// Result of writing outputs.
+pub type Result<T> = std::result::Result<T, WriteError>;
 
 /// A folder that receives a run's outputs.
 #[derive(Debug, Clone)]
@@ -14,10 +26,18 @@ pub struct OutputDir {
 impl OutputDir {
     /// Create the folder (and its parents) if needed.
     ///
+    /// ```
+    /// let dir = std::env::temp_dir().join("engine-doc-output");
+    /// let mut out = engine::OutputDir::create(&dir).unwrap();
+    /// out.write("a.csv", engine::csv(&["t".into()], [vec![0.5]].into_iter()).as_bytes()).unwrap();
+    /// assert_eq!(std::fs::read_to_string(dir.join("a.csv")).unwrap(), "t\n0.5\n");
+    /// assert_eq!(out.written(), ["a.csv"]);
+    /// ```
+    ///
     /// # Errors
-    /// [`MimicError::Write`] when it cannot be created.
+    /// [`WriteError`] when it cannot be created.
     pub fn create(root: &Path) -> Result<Self> {
-        std::fs::create_dir_all(root).map_err(|source| MimicError::Write {
+        std::fs::create_dir_all(root).map_err(|source| WriteError {
             path: root.to_path_buf(),
             source,
         })?;
@@ -41,11 +61,11 @@ impl OutputDir {
     /// half-written file, and a failed run leaves earlier outputs intact.
     ///
     /// # Errors
-    /// [`MimicError::Write`].
+    /// [`WriteError`].
     pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
         let path = self.root.join(name);
         let tmp = self.root.join(format!(".{name}.tmp"));
-        let fail = |source| MimicError::Write {
+        let fail = |source| WriteError {
             path: path.clone(),
             source,
         };

@@ -1,11 +1,9 @@
 //! Reference and property tests of the learner against paper Theorems 1–3 and sec. IV.
 
-use learning::{Learner, LearnerConfig, Phase, Rewiring, WatchOptions, watch};
+use engine::{Clock, Observation, Observer, Run, StopReason, TeacherSource, WatchOptions, watch};
+use learning::{IterationReport, Learner, LearnerConfig, Phase, Rewiring};
 use proptest::prelude::*;
-use wlc::{
-    Couplings, MeasureOptions, Network, Pathway, Solver, Tolerances, initial_state,
-    measure_durations,
-};
+use wlc::{Couplings, MeasureOptions, Network, Pathway, initial_state, measure_durations};
 
 fn teacher(order: &[i64], alpha: Vec<f64>, epsilon: f64) -> Network {
     Network::new(
@@ -16,6 +14,38 @@ fn teacher(order: &[i64], alpha: Vec<f64>, epsilon: f64) -> Network {
     .unwrap()
 }
 
+/// A learner (no own network) watching `net` from its first neuron every `dt`, until `stop`.
+fn observe(
+    net: Network,
+    cfg: LearnerConfig,
+    dt: f64,
+    observer: &mut dyn Observer,
+    stop: impl FnMut(&Learner, &engine::Sample<'_>) -> Option<StopReason>,
+) -> Learner {
+    let n = net.len();
+    let eps = net.epsilon();
+    let teacher = TeacherSource::network(net, &initial_state(n, 0, eps)).unwrap();
+    Run::new(teacher, Clock::steps(dt))
+        .learner(Learner::new(cfg).unwrap(), Observation::exact())
+        .own_network(false)
+        .observer(observer)
+        .stop_when(stop)
+        .run()
+        .unwrap()
+        .learner
+        .unwrap()
+}
+
+/// Every interval report, in order.
+#[derive(Default)]
+struct Reports(Vec<IterationReport>);
+
+impl Observer for Reports {
+    fn interval(&mut self, r: &IterationReport, _: &Learner) {
+        self.0.push(r.clone());
+    }
+}
+
 /// Paper sec. IV.D / Fig. 4: the 13-neuron teacher is found in 5 iterations, 7→8 first, then
 /// 10→12 and 3→5. The edges found do not depend on α (only the wiring is tested).
 #[test]
@@ -23,26 +53,27 @@ fn paper_thirteen_neuron_run_finds_the_same_edges_in_five_iterations() {
     let order = [1, 10, 12, 4, 9, 13, 7, 8, 2, 6, 11, 3, 5];
     let alpha: Vec<f64> = (0..13).map(|j| 0.2 + 0.05 * j as f64).collect();
     let net = teacher(&order, alpha, 1e-4);
-    let mut solver =
-        Solver::new(net, 0.0, &initial_state(13, 0, 1e-4), Tolerances::default()).unwrap();
-    let mut cfg = LearnerConfig::new(1e-4, vec![0.5; 13]);
-    cfg.own_network = false;
-    let mut learner = Learner::new(cfg).unwrap();
-    let mut x = vec![0.0; 13];
-    let mut found: Vec<Vec<(usize, usize)>> = Vec::new();
-    let mut k = 0;
-    while !matches!(learner.phase(), Phase::Tuning | Phase::Converged) {
-        k += 1;
-        let t = k as f64 * 0.05;
-        solver.sample(t, &mut x).unwrap();
-        if let Some(r) = learner.observe(t, &x).unwrap() {
+    let mut reports = Reports::default();
+    let learner = observe(
+        net,
+        LearnerConfig::new(1e-4, vec![0.5; 13]),
+        0.05,
+        &mut reports,
+        |l, s| {
+            assert!(s.t < 20_000.0, "did not finish");
+            matches!(l.phase(), Phase::Tuning | Phase::Converged).then_some(StopReason::Converged)
+        },
+    );
+    let found: Vec<Vec<(usize, usize)>> = reports
+        .0
+        .iter()
+        .map(|r| {
             let mut e: Vec<(usize, usize)> =
                 r.newly_found.iter().map(|&(a, b)| (a + 1, b + 1)).collect();
             e.sort();
-            found.push(e);
-        }
-        assert!(t < 20_000.0, "did not finish");
-    }
+            e
+        })
+        .collect();
     assert_eq!(learner.iterations(), Some(5));
     assert_eq!(found[0], vec![(7, 8)]);
     assert_eq!(found[1], vec![(3, 5), (10, 12)]);
@@ -55,31 +86,23 @@ fn paper_thirteen_neuron_run_finds_the_same_edges_in_five_iterations() {
 #[test]
 fn gamma_error_decays_at_the_estimated_kappa() {
     let net = teacher(&[1, 3, 2], vec![0.2, 0.6, 0.8], 1e-5);
-    let mut solver =
-        Solver::new(net, 0.0, &initial_state(3, 0, 1e-5), Tolerances::default()).unwrap();
     let mut cfg = LearnerConfig::new(1e-5, vec![1.6, 0.1, 2.3]);
     cfg.initial_order = Some(vec![0, 2, 1]);
-    cfg.own_network = false;
-    let mut learner = Learner::new(cfg).unwrap();
     let alpha = [0.2, 0.6, 0.8];
-    let mut x = vec![0.0; 3];
     let mut ends = Vec::new();
-    for k in 1..200_000 {
-        let t = k as f64 * 0.01;
-        solver.sample(t, &mut x).unwrap();
-        if learner.observe(t, &x).unwrap().is_some() {
-            let e = learner
+    let mut reports = Reports::default();
+    let learner = observe(net, cfg, 0.01, &mut reports, |l, s| {
+        if l.events().len() > ends.len() {
+            let e = l
                 .gamma()
                 .iter()
                 .zip(alpha)
                 .map(|(g, a)| (g - a).abs())
                 .fold(0.0, f64::max);
-            ends.push((t, e));
+            ends.push((s.t, e));
         }
-        if ends.len() == 9 {
-            break;
-        }
-    }
+        (ends.len() == 9 || s.index >= 200_000).then_some(StopReason::PeriodsDone)
+    });
     let ((t0, e0), (t1, e1)) = (ends[4], ends[8]);
     let rate = (e0 / e1).ln() / (t1 - t0);
     let kappa = learner.kappa().unwrap();
@@ -96,17 +119,10 @@ fn gamma_error_decays_at_the_estimated_kappa() {
 fn true_edges_have_residuals_at_the_sampling_error() {
     let alpha = vec![0.6, 0.5, 0.7, 0.1, 0.8, 0.3];
     let net = teacher(&[1, 2, 3, 4, 5, 6], alpha.clone(), 1e-4);
-    let mut solver =
-        Solver::new(net, 0.0, &initial_state(6, 0, 1e-4), Tolerances::default()).unwrap();
-    let mut cfg = LearnerConfig::new(1e-4, alpha.clone());
-    cfg.own_network = false;
-    let mut learner = Learner::new(cfg).unwrap();
-    let mut x = vec![0.0; 6];
-    for k in 1..20_000 {
-        let t = k as f64 * 0.05;
-        solver.sample(t, &mut x).unwrap();
-        learner.observe(t, &x).unwrap();
-    }
+    let cfg = LearnerConfig::new(1e-4, alpha.clone());
+    let learner = observe(net, cfg, 0.05, &mut Reports::default(), |_, s| {
+        (s.index >= 19_999).then_some(StopReason::PeriodsDone)
+    });
     for (g, a) in learner.gamma().iter().zip(&alpha) {
         assert!((g - a).abs() < 1e-5, "γ drifted from α: {g} vs {a}");
     }
@@ -153,8 +169,7 @@ proptest! {
     fn learner_finds_random_teachers(n in 3usize..7, seed in 0u64..10_000, a in proptest::collection::vec(0.1f64..0.9, 6), g in proptest::collection::vec(0.05f64..2.5, 6)) {
         let net = Network::new(Pathway::random_cycle(n, seed).unwrap(), Couplings::teacher(a[..n].to_vec()).unwrap(), 1e-4).unwrap();
         let period = measure_durations(&net, &MeasureOptions::default()).unwrap().period;
-        let mut cfg = LearnerConfig::new(1e-4, g[..n].to_vec());
-        cfg.own_network = false;
+        let cfg = LearnerConfig::new(1e-4, g[..n].to_vec());
         let opts = WatchOptions { dt: 0.1, gamma_tol: 1e-2, ..Default::default() };
         let out = watch(&net, &initial_state(n, (seed % n as u64) as usize, 1e-4), cfg, period, &opts).unwrap();
         prop_assert!(out.wiring_correct);

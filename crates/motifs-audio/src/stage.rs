@@ -1,40 +1,186 @@
-//! The audio backend in a run: both networks rendered as sound, WAV outputs, the durations
-//! heard back from the learner's converged audio, and spectrograms.
+//! Sound on stage: the teacher's and the learner's synthesisers for one run, the WAV files
+//! and spectrograms of an audio run, the durations heard back from the learner's converged
+//! audio, and recordings read back into what was played.
 
-use crate::config::AudioBackend;
-use crate::error::{MimicError, Result};
-use crate::output::OutputDir;
-use crate::plot::{color, escape};
-use motifs_audio::listen::{Segment, activity, rhythm, segments};
-use motifs_audio::wav::{Audio, encode};
-use motifs_audio::{Gating, Synth};
+use crate::config::AudioConfig;
+use crate::listen::{Listener, Segment, median_glide_s, rhythm, segments};
+use crate::wav::{Audio, encode};
+use crate::{Gating, Synth};
+use engine::plot::{color, escape};
+use engine::plugin::{
+    Backend, HeardRecording, HeardSegment, Listening, Plugin, RunFacts, Section, Stage, StageSetup,
+};
+use engine::{OutputDir, WriteError};
 use serde::Serialize;
 use std::fmt::Write;
-use wlc::Motifs;
+use std::path::Path;
+use wlc::{DynMotifs, Motifs, ReadActivity};
 
-/// The two synthesisers of a pair.
+/// The sound plug-in: `[backend] kind = "audio"`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct AudioPlugin;
+
+impl Plugin for AudioPlugin {
+    fn kind(&self) -> &'static str {
+        "audio"
+    }
+
+    fn configure(
+        &self,
+        table: &engine::config::BackendTable<'_>,
+    ) -> Result<Box<dyn Backend>, engine::config::ConfigError> {
+        Ok(Box::new(AudioConfig::parse(table)?))
+    }
+
+    fn reads_recordings(&self) -> bool {
+        true
+    }
+}
+
+/// Median glide between motifs (s) from which a recording counts as WLC activity: twice the
+/// analysis frame, the glide of an abrupt switch.
+///
+/// Two cases. (a) A recording of a WLC network rendered with amplitude ∝ x_j(t) (`gating =
+/// "amplitude"`): x̂(t) glides between motifs like a WLC trajectory, and the learner watches x̂
+/// directly. (b) Anything else (abrupt switches, other levels, noise, another program's tones):
+/// x̂ is not a WLC trajectory and the paper's rule would learn wrong durations from it, so the
+/// recording is segmented into motifs and durations, a WLC teacher that reproduces them is
+/// calibrated, and the learner watches that teacher. Measured: a WLC render with amplitude
+/// gating and durations of 2–6 s glides for 0.90 s; the sox-made recording and an argmax render
+/// of the melody for 0.03 s.
+pub const WLC_GLIDE_S: f64 = 2.0 * crate::listen::FRAME_S;
+
+impl Backend for AudioConfig {
+    fn motif_count(&self) -> usize {
+        self.sounds.len()
+    }
+
+    fn stage(&self, setup: &StageSetup) -> Box<dyn Stage> {
+        Box::new(SynthStage::new(self, setup.learner))
+    }
+
+    fn read_recording(&self, file: &Path) -> Option<Result<HeardRecording, String>> {
+        Some(listen(file, self))
+    }
+}
+
+/// Read `file` and hear which motif of `cfg` plays when.
+fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
+    let wav = crate::wav::read(file).map_err(|e| e.to_string())?;
+    let listener = Listener {
+        sounds: cfg.sounds.clone(),
+    };
+    let trace = listener.read_activity(&wav).map_err(|e| match e {
+        wlc::WlcError::Unreadable { why, .. } => why,
+        other => other.to_string(),
+    })?;
+    let n = cfg.sounds.len();
+    let segs = segments(&trace, 0.1, 0.03);
+    let Some((order0, durations)) = rhythm(&segs, n) else {
+        let heard: Vec<String> = segs
+            .iter()
+            .take(24)
+            .map(|s| (s.motif + 1).to_string())
+            .collect();
+        return Err(format!(
+            "no complete cycle through all {n} motifs heard in {} (heard {} segments: {} …); the recording must hold at least one full cycle between a first and a last partial one",
+            file.display(),
+            segs.len(),
+            heard.join(" ")
+        ));
+    };
+    // Written from the lowest motif, as orders are everywhere else.
+    let mut order: Vec<usize> = order0.iter().map(|&j| j + 1).collect();
+    let lowest = (0..order.len()).min_by_key(|&k| order[k]).unwrap_or(0);
+    order.rotate_left(lowest);
+    let glide = median_glide_s(&trace);
+    let (listening, why) = if glide >= WLC_GLIDE_S {
+        (
+            Listening::Activity,
+            format!(
+                "motifs glide into each other over {glide:.2} s (≥ {WLC_GLIDE_S:.2} s): a WLC activity, observed directly"
+            ),
+        )
+    } else {
+        (
+            Listening::Segmentation,
+            format!(
+                "motifs switch within {glide:.2} s (< {WLC_GLIDE_S:.2} s): abrupt switches, not a WLC trajectory the learner could follow; segmented, and a WLC teacher calibrated to the durations"
+            ),
+        )
+    };
+    Ok(HeardRecording {
+        file: file.to_path_buf(),
+        order,
+        durations_s: durations,
+        trace,
+        frame_rate_hz: 1.0 / crate::listen::HOP_S,
+        segments: segs
+            .iter()
+            .map(|s| HeardSegment {
+                motif: s.motif,
+                start_s: s.start_s,
+                end_s: s.end_s,
+            })
+            .collect(),
+        glide_s: glide,
+        listening,
+        why,
+        sample_rate_hz: wav.sample_rate,
+    })
+}
+
+/// The synthesisers of a run: the teacher's and, with a learner, the learner's.
 #[derive(Debug, Clone)]
-pub struct SynthPair {
+pub struct SynthStage {
+    cfg: AudioConfig,
     /// The teacher's.
     pub teacher: Synth,
     /// The learner's.
-    pub learner: Synth,
+    pub learner: Option<Synth>,
 }
 
-impl SynthPair {
-    /// Synthesisers for `cfg`.
-    pub fn new(cfg: &AudioBackend) -> Self {
-        let make = || Synth::new(cfg.sounds.clone(), cfg.gating, cfg.sample_rate_hz);
+impl SynthStage {
+    /// Synthesisers for `cfg`, at its control rate.
+    pub fn new(cfg: &AudioConfig, learner: bool) -> Self {
+        let make = || {
+            Synth::new(cfg.sounds.clone(), cfg.gating, cfg.sample_rate_hz)
+                .with_control_rate(cfg.control_rate_hz)
+        };
         Self {
+            cfg: cfg.clone(),
             teacher: make(),
-            learner: make(),
+            learner: learner.then(make),
         }
     }
+}
 
-    /// Render one observation sample of both networks; `dt` in seconds.
-    pub fn observe(&mut self, x: &[f64], y: &[f64], dt: f64) {
-        self.teacher.advance(x, dt);
-        self.learner.advance(y, dt);
+impl Stage for SynthStage {
+    fn devices(&mut self) -> (&mut dyn DynMotifs, Option<&mut dyn DynMotifs>) {
+        (
+            &mut self.teacher,
+            self.learner.as_mut().map(|s| s as &mut dyn DynMotifs),
+        )
+    }
+
+    fn finish(
+        self: Box<Self>,
+        facts: &RunFacts,
+        out: &mut OutputDir,
+    ) -> Result<Option<Section>, WriteError> {
+        let summary = write_audio_outputs(out, &self, facts)?;
+        let report = vec![(
+            "heard in learner_converged.wav".to_string(),
+            format!(
+                "{:?} / {:?}",
+                summary.learner_converged_order, summary.learner_converged_duration_errors
+            ),
+        )];
+        Ok(Some(Section {
+            key: "audio",
+            value: serde_json::to_value(summary).unwrap_or_default(),
+            report,
+        }))
     }
 }
 
@@ -58,25 +204,21 @@ pub struct AudioSummary {
     pub learner_converged_order: Option<Vec<usize>>,
 }
 
-/// Segment mono audio into motifs (silence below 0.1 of full scale, runs under 30 ms merged).
-///
-/// # Errors
-/// Unrecognisable motifs (noise, clips) or too short a recording.
-pub fn heard_segments(
-    samples: &[f32],
-    rate: f64,
-    cfg_sounds: &[motifs_audio::Sound],
-) -> Result<Vec<Segment>> {
-    let trace = activity(samples, rate, cfg_sounds).map_err(|e| MimicError::Flag {
-        flag: "recording",
-        message: e.to_string(),
-    })?;
-    Ok(segments(&trace, 0.1, 0.03))
+/// Segment mono audio into motifs (silence below 0.1 of full scale, runs under 30 ms merged);
+/// `None` for sounds that cannot be recognised (noise, clips) or too short a recording.
+pub fn heard_segments(samples: &[f32], rate: f64, sounds: &[crate::Sound]) -> Option<Vec<Segment>> {
+    let trace = crate::listen::activity(samples, rate, sounds).ok()?;
+    Some(segments(&trace, 0.1, 0.03))
 }
 
-fn wav(dir: &mut OutputDir, name: &str, cfg: &AudioBackend, samples: &[f32]) -> Result<()> {
+fn wav(
+    dir: &mut OutputDir,
+    name: &str,
+    cfg: &AudioConfig,
+    samples: &[f32],
+) -> Result<(), WriteError> {
     let audio = Audio::mono(cfg.sample_rate_hz as u32, samples.to_vec());
-    let bytes = encode(&audio, cfg.wav_format).map_err(|e| MimicError::Write {
+    let bytes = encode(&audio, cfg.wav_format).map_err(|e| WriteError {
         path: dir.root().join(name),
         source: std::io::Error::other(e.to_string()),
     })?;
@@ -84,19 +226,19 @@ fn wav(dir: &mut OutputDir, name: &str, cfg: &AudioBackend, samples: &[f32]) -> 
 }
 
 /// Write the WAVs and the spectrogram; return the audio section.
-///
-/// # Errors
-/// An output that cannot be written.
-pub fn write_audio_outputs(
+fn write_audio_outputs(
     dir: &mut OutputDir,
-    cfg: &AudioBackend,
-    pair: &SynthPair,
-    converged_from_s: Option<f64>,
-    teacher_durations: &[f64],
-    first: usize,
-) -> Result<AudioSummary> {
+    stage: &SynthStage,
+    facts: &RunFacts,
+) -> Result<AudioSummary, WriteError> {
+    let cfg = &stage.cfg;
+    let converged_from_s = facts.learner_converged_at_s;
+    let teacher_durations = &facts.teacher_durations_s;
+    let first = facts.first_motif;
     let rate = cfg.sample_rate_hz;
-    let (ts, ls) = (pair.teacher.behaviour(), pair.learner.behaviour());
+    let empty = Vec::new();
+    let ts = stage.teacher.behaviour();
+    let ls = stage.learner.as_ref().map_or(&empty, |s| s.behaviour());
     wav(dir, "teacher.wav", cfg, ts)?;
     if !ls.is_empty() {
         wav(dir, "learner.wav", cfg, ls)?;
@@ -107,16 +249,14 @@ pub fn write_audio_outputs(
         let start = ((t0 * rate) as usize).min(ls.len());
         let tail = &ls[start..];
         wav(dir, "learner_converged.wav", cfg, tail)?;
-        if let Ok(segs) = heard_segments(tail, rate, &cfg.sounds) {
+        if let Some(segs) = heard_segments(tail, rate, &cfg.sounds) {
             heard = rhythm(&segs, n);
         }
     }
-    let pitched = cfg.sounds.iter().all(|s| {
-        matches!(
-            s,
-            motifs_audio::Sound::Tone { .. } | motifs_audio::Sound::Vowel { .. }
-        )
-    });
+    let pitched = cfg
+        .sounds
+        .iter()
+        .all(|s| matches!(s, crate::Sound::Tone { .. } | crate::Sound::Vowel { .. }));
     let teacher_segs = if pitched {
         heard_segments(ts, rate, &cfg.sounds).unwrap_or_default()
     } else {

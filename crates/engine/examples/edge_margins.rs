@@ -1,12 +1,23 @@
 //! Measure the edge residuals e_j of true and false edges across n, ε, sampling step and
 //! observation noise: the data behind the default edge threshold.
 //!
-//! `cargo run --release -p learning --example edge_margins -- [n] [epsilon] [dt] [noise] [teachers]`
+//! `cargo run --release -p engine --example edge_margins -- [n] [epsilon] [dt] [noise] [teachers]`
 
-use learning::{Learner, LearnerConfig};
+use engine::{Clock, Observation, Observer, Run, StopReason, TeacherSource};
+use learning::{IterationReport, Learner, LearnerConfig};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use wlc::{Couplings, Network, Pathway, Solver, Tolerances, initial_state};
+use wlc::{Couplings, Network, Pathway, initial_state};
+
+/// Every interval report, in order.
+#[derive(Default)]
+struct Reports(Vec<IterationReport>);
+
+impl Observer for Reports {
+    fn interval(&mut self, r: &IterationReport, _: &Learner) {
+        self.0.push(r.clone());
+    }
+}
 
 fn main() {
     let args: Vec<f64> = std::env::args()
@@ -19,7 +30,6 @@ fn main() {
     let noise = args.get(3).copied().unwrap_or(0.0);
     let teachers = args.get(4).copied().unwrap_or(20.0) as u64;
     let (mut max_true, mut min_false) = (0.0f64, f64::INFINITY);
-    let (mut failures, mut worst_iter) = (0, 0);
     for seed in 0..teachers {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let pathway = Pathway::random_cycle(n, seed).unwrap();
@@ -28,36 +38,24 @@ fn main() {
         let teacher =
             Network::new(pathway.clone(), Couplings::teacher(alpha).unwrap(), epsilon).unwrap();
         let first = rng.random_range(0..n);
-        let mut solver = Solver::new(
-            teacher,
-            0.0,
-            &initial_state(n, first, epsilon),
-            Tolerances::default(),
-        )
-        .unwrap();
+        let source = TeacherSource::network(teacher, &initial_state(n, first, epsilon))
+            .unwrap()
+            .untracked();
         let mut cfg = LearnerConfig::new(epsilon, gamma0);
-        cfg.own_network = false;
         cfg.criterion.threshold = -1.0; // accept nothing: we read the raw residuals
         cfg.criterion.adapt_to_noise = false;
-        let mut learner = Learner::new(cfg).unwrap();
-        let mut x = vec![0.0; n];
-        let mut t = 0.0;
-        let mut rngn = ChaCha8Rng::seed_from_u64(seed + 1000);
-        let mut reports = Vec::new();
-        while reports.len() < n + 1 {
-            t += dt;
-            solver.sample(t, &mut x).unwrap();
-            if noise > 0.0 {
-                for v in x.iter_mut() {
-                    // Box–Muller normal noise.
-                    let (u1, u2): (f64, f64) = (rng_unit(&mut rngn), rng_unit(&mut rngn));
-                    *v += noise * (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
-                }
-            }
-            if let Some(r) = learner.observe(t, &x).unwrap() {
-                reports.push(r);
-            }
-        }
+        let mut reports = Reports::default();
+        Run::new(source, Clock::steps(dt))
+            .learner(
+                Learner::new(cfg).unwrap(),
+                Observation::noisy(noise, seed + 1000),
+            )
+            .own_network(false)
+            .observer(&mut reports)
+            .stop_when(|l, _| (l.events().len() >= n + 1).then_some(StopReason::PeriodsDone))
+            .run()
+            .unwrap();
+        let reports = reports.0;
         // Nothing was accepted; classify by the truth instead.
         for r in &reports {
             for (j, f) in r.fits.iter().enumerate() {
@@ -68,14 +66,9 @@ fn main() {
                 }
             }
         }
-        let _ = (&mut failures, &mut worst_iter);
     }
     println!(
         "n={n} eps={epsilon:e} dt={dt} noise={noise:e}: max e(true) = {max_true:.3e}, min e(false) = {min_false:.3e}, ratio = {:.3e}",
         min_false / max_true
     );
-}
-
-fn rng_unit(rng: &mut ChaCha8Rng) -> f64 {
-    rng.random_range(f64::MIN_POSITIVE..1.0)
 }

@@ -1,0 +1,170 @@
+//! Motif backends as plug-ins: a kind that a config names in `[backend] kind = "…"`, its own
+//! typed and checked parameters, the devices it puts on stage for a run, its output files, and
+//! (optionally) reading a recording of its behaviour back into an activity.
+
+use crate::config::{BackendTable, ConfigError};
+use crate::output::{OutputDir, WriteError};
+use std::fmt::Debug;
+use std::path::{Path, PathBuf};
+use wlc::{ActivityTrace, DynMotifs};
+
+/// A backend kind: builds validated parameters from its `[backend]` table.
+///
+/// ```
+/// use engine::plugin::{Backend, Plugin};
+/// use engine::config::{BackendTable, Source};
+/// # use engine::plugin::{RunFacts, Stage, StageSetup};
+/// #[derive(Debug)]
+/// struct Silent(usize);
+/// # impl Backend for Silent {
+/// #     fn motif_count(&self) -> usize { self.0 }
+/// #     fn stage(&self, _: &StageSetup) -> Box<dyn Stage> { unimplemented!() }
+/// # }
+/// struct SilentPlugin;
+/// impl Plugin for SilentPlugin {
+///     fn kind(&self) -> &'static str { "silent" }
+///     fn configure(&self, t: &BackendTable<'_>) -> Result<Box<dyn Backend>, engine::config::ConfigError> {
+///         t.allow_keys("backend", &["kind"], "a silent key")?;
+///         Ok(Box::new(Silent(t.motifs.unwrap_or(0))))
+///     }
+/// }
+/// let text = "[backend]\nkind = \"silent\"\nvolume = 3\n";
+/// let table = BackendTable { source: Source::new("c.toml".as_ref(), text), motifs: Some(3) };
+/// let err = SilentPlugin.configure(&table).unwrap_err();
+/// assert_eq!(err.to_string(), "c.toml:3:1: backend.volume: not a silent key: allowed kind");
+/// ```
+pub trait Plugin: Send + Sync {
+    /// The `[backend] kind` it answers to.
+    fn kind(&self) -> &'static str;
+
+    /// Check the `[backend]` table and build the backend's typed parameters, with its own
+    /// defaults and ranges; every error located (`file:line:col: key: …`).
+    ///
+    /// # Errors
+    /// A key, value or table the backend cannot take.
+    fn configure(&self, table: &BackendTable<'_>) -> Result<Box<dyn Backend>, ConfigError>;
+
+    /// Whether its backends can read a recording of their behaviour back
+    /// ([`Backend::read_recording`]), so that a config's teacher may be a recording. Default:
+    /// false.
+    fn reads_recordings(&self) -> bool {
+        false
+    }
+}
+
+/// A configured backend: validated parameters, ready to put devices on stage.
+pub trait Backend: Debug + Send + Sync {
+    /// Motifs in its table (one per neuron).
+    fn motif_count(&self) -> usize;
+
+    /// The devices of one run: the teacher's, and the learner's when `setup.learner`.
+    fn stage(&self, setup: &StageSetup) -> Box<dyn Stage>;
+
+    /// Read a recording of this backend's behaviour (e.g. a WAV file) back into what was
+    /// performed. Default: `None`, the backend cannot.
+    fn read_recording(&self, file: &Path) -> Option<Result<HeardRecording, String>> {
+        let _ = file;
+        None
+    }
+}
+
+/// What a stage is set up for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StageSetup {
+    /// A learner's device is wanted beside the teacher's.
+    pub learner: bool,
+    /// The run's seed, for the devices' own noise.
+    pub seed: u64,
+}
+
+/// The facts of a finished run a backend may need for its outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunFacts {
+    /// The teacher's period, s.
+    pub period_s: f64,
+    /// Teacher periods run.
+    pub periods: usize,
+    /// The run's seed.
+    pub seed: u64,
+    /// The teacher's on-time per motif, s.
+    pub teacher_durations_s: Vec<f64>,
+    /// The teacher's first motif (0-based).
+    pub first_motif: usize,
+    /// When the learner judged itself converged, s.
+    pub learner_converged_at_s: Option<f64>,
+}
+
+/// What a backend adds to a run's summary: its section of `summary.json` and the rows it wants
+/// in the table of `report.html`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Section {
+    /// The key in `summary.json` (e.g. `metric`, `audio`).
+    pub key: &'static str,
+    /// Its value.
+    pub value: serde_json::Value,
+    /// (label, value) rows for the report's table.
+    pub report: Vec<(String, String)>,
+}
+
+/// The devices of one run.
+pub trait Stage {
+    /// The teacher's device, and the learner's when the stage was set up with one.
+    fn devices(&mut self) -> (&mut dyn DynMotifs, Option<&mut dyn DynMotifs>);
+
+    /// Write the backend's own files into `out` and return its section of `summary.json`.
+    ///
+    /// # Errors
+    /// A file that cannot be written.
+    fn finish(
+        self: Box<Self>,
+        facts: &RunFacts,
+        out: &mut OutputDir,
+    ) -> Result<Option<Section>, WriteError>;
+}
+
+/// How a learner learns from a recording.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Listening {
+    /// The recording carries a WLC activity: the learner observes the estimate x̂(t) itself.
+    Activity,
+    /// Switches too abrupt for the learning rule: segmented, a WLC teacher is calibrated to
+    /// the order and durations, and the learner observes that teacher.
+    Segmentation,
+}
+
+/// One motif's stretch of a recording.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeardSegment {
+    /// Motif, 0-based.
+    pub motif: usize,
+    /// Start, s.
+    pub start_s: f64,
+    /// End, s.
+    pub end_s: f64,
+}
+
+/// What a backend recognised in a recording of its behaviour.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeardRecording {
+    /// The file.
+    pub file: PathBuf,
+    /// The cycle heard, 1-based, written from the lowest motif.
+    pub order: Vec<usize>,
+    /// Mean on-time per motif (motif 1 first), s.
+    pub durations_s: Vec<f64>,
+    /// The activity estimate x̂(t), one frame each `1 / frame_rate_hz` s.
+    pub trace: ActivityTrace,
+    /// Frames per second of `trace`.
+    pub frame_rate_hz: f64,
+    /// The segmentation into motifs.
+    pub segments: Vec<HeardSegment>,
+    /// Median glide between motifs, s.
+    pub glide_s: f64,
+    /// Which way the learner learns from it.
+    pub listening: Listening,
+    /// Why that way, in words.
+    pub why: String,
+    /// The recording's sample rate, Hz.
+    pub sample_rate_hz: u32,
+}

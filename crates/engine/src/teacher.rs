@@ -1,0 +1,140 @@
+//! What the learner watches: a simulated teacher network, or an activity recorded elsewhere.
+
+use wlc::{ActivityTrace, Network, Result, Solver, Switch, SwitchTracker, Tolerances};
+
+/// The teacher of a run.
+///
+/// ```
+/// use engine::TeacherSource;
+/// use wlc::{Couplings, Network, Pathway, initial_state};
+/// let net = Network::new(Pathway::from_order(&[1, 3, 2]).unwrap(),
+///     Couplings::teacher(vec![0.2, 0.6, 0.8]).unwrap(), 1e-4).unwrap();
+/// let mut teacher = TeacherSource::network(net, &initial_state(3, 0, 1e-4)).unwrap();
+/// let mut x = [0.0; 3];
+/// teacher.activity(0.0, 0.0, &mut x).unwrap();
+/// assert_eq!(wlc::argmax(&x), 0);
+/// ```
+#[derive(Debug, Clone)]
+pub enum TeacherSource {
+    /// A network integrated as the run goes; every switch located on its dense output.
+    Network(Box<NetworkTeacher>),
+    /// A recorded activity, held at each frame until the next.
+    Recorded(RecordedActivity),
+}
+
+/// A simulated teacher.
+#[derive(Debug, Clone)]
+pub struct NetworkTeacher {
+    solver: Solver<Network>,
+    tracker: Option<SwitchTracker>,
+    switches: Vec<Switch>,
+    first_winner: usize,
+}
+
+/// A recorded activity: frame `k` holds from `k / rate_hz` seconds.
+#[derive(Debug, Clone)]
+pub struct RecordedActivity {
+    /// The frames.
+    pub trace: ActivityTrace,
+    /// Frames per second.
+    pub rate_hz: f64,
+}
+
+impl TeacherSource {
+    /// A network started at `x0`, its switches tracked.
+    ///
+    /// # Errors
+    /// An initial state the integrator cannot take.
+    pub fn network(network: Network, x0: &[f64]) -> Result<Self> {
+        Ok(Self::Network(Box::new(NetworkTeacher {
+            solver: Solver::new(network, 0.0, x0, Tolerances::default())?,
+            tracker: Some(SwitchTracker::new(x0)),
+            switches: Vec::new(),
+            first_winner: wlc::argmax(x0),
+        })))
+    }
+
+    /// The same without locating switches (a sweep needs none; it saves a scan per step).
+    pub fn untracked(self) -> Self {
+        match self {
+            Self::Network(mut t) => {
+                t.tracker = None;
+                Self::Network(t)
+            }
+            other => other,
+        }
+    }
+
+    /// A recorded activity of `rate_hz` frames per second.
+    pub fn recorded(trace: ActivityTrace, rate_hz: f64) -> Self {
+        Self::Recorded(RecordedActivity { trace, rate_hz })
+    }
+
+    /// Number of neurons (motifs).
+    pub fn len(&self) -> usize {
+        match self {
+            Self::Network(t) => t.solver.u().len(),
+            Self::Recorded(r) => r.trace.x.first().map_or(0, Vec::len),
+        }
+    }
+
+    /// True for a recording without frames.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The winner at t = 0 (0-based).
+    pub fn first_winner(&self) -> usize {
+        match self {
+            Self::Network(t) => t.first_winner,
+            Self::Recorded(r) => r.trace.x.first().map_or(0, |x| wlc::argmax(x)),
+        }
+    }
+
+    /// The activity at `t_s` seconds (`t` in model units) into `out`; times must not go back.
+    ///
+    /// # Errors
+    /// An integrator failure.
+    pub fn activity(&mut self, t_s: f64, t: f64, out: &mut [f64]) -> Result<()> {
+        match self {
+            Self::Network(nt) => {
+                while nt.solver.t() < t {
+                    nt.solver.step()?;
+                    if let Some(tr) = &mut nt.tracker {
+                        tr.scan(&nt.solver, &mut nt.switches);
+                    }
+                }
+                nt.solver.dense_x(t, out);
+            }
+            Self::Recorded(r) => {
+                let k = ((t_s * r.rate_hz + 1e-9).floor() as usize).min(r.trace.x.len() - 1);
+                out.copy_from_slice(&r.trace.x[k]);
+            }
+        }
+        Ok(())
+    }
+
+    /// Frames in a recording (`None` for a network: it plays for ever).
+    pub fn frames(&self) -> Option<usize> {
+        match self {
+            Self::Network(_) => None,
+            Self::Recorded(r) => Some(r.trace.x.len()),
+        }
+    }
+
+    /// The switches located up to model time `t_end`, times converted to seconds.
+    pub fn switches_s(&self, t_end: f64, seconds_per_unit: f64) -> Vec<Switch> {
+        match self {
+            Self::Network(nt) => nt
+                .switches
+                .iter()
+                .filter(|s| s.t <= t_end)
+                .map(|s| Switch {
+                    t: s.t * seconds_per_unit,
+                    ..*s
+                })
+                .collect(),
+            Self::Recorded(_) => Vec::new(),
+        }
+    }
+}

@@ -1,0 +1,325 @@
+//! The sound backend's `[backend]` table (`kind = "audio"`): typed parameters with their
+//! defaults and ranges, every error located.
+//!
+//! | key | default | range |
+//! |---|---|---|
+//! | `sample_rate_hz` | 44100 | 8000 ≤ rate ≤ 192000 Hz |
+//! | `control_rate_hz` | 1000 | 1 ≤ rate ≤ 48000 Hz: how often the activity is read |
+//! | `gating` | `"argmax"` | `"argmax"` (crossfaded) or `"amplitude"` (∝ x_j) |
+//! | `crossfade_s` | 0.04 | 0 < crossfade ≤ 1 s |
+//! | `wav_format` | `"pcm16"` | `"pcm16"` or `"float32"` |
+//! | `[[backend.motifs]]` | — | one per motif: `tone`, `vowel`, `noise` or `clip` (see `configs/README.md`) |
+
+use crate::synth::{DEFAULT_CONTROL_RATE_HZ, Gating, Sound, Waveform};
+use crate::wav::SampleFormat;
+use engine::config::{BackendTable, Result, Source};
+use serde::Deserialize;
+use toml::Spanned;
+
+/// The validated sound backend.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AudioConfig {
+    /// One sound per motif, motif 1 first.
+    pub sounds: Vec<Sound>,
+    /// The motif kinds as written.
+    pub motif_kinds: Vec<String>,
+    /// Argmax with crossfade, or amplitude ∝ x_j.
+    pub gating: Gating,
+    /// Audio sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// How often the synthesiser reads the activity, Hz.
+    pub control_rate_hz: f64,
+    /// WAV sample format written.
+    pub wav_format: SampleFormat,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawAudio {
+    #[allow(dead_code)]
+    kind: String,
+    sample_rate_hz: Option<Spanned<f64>>,
+    control_rate_hz: Option<Spanned<f64>>,
+    gating: Option<Spanned<String>>,
+    crossfade_s: Option<Spanned<f64>>,
+    wav_format: Option<Spanned<String>>,
+    motifs: Option<Spanned<Vec<Spanned<RawMotif>>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMotif {
+    kind: Spanned<String>,
+    hz: Option<Spanned<f64>>,
+    waveform: Option<Spanned<String>>,
+    harmonics: Option<Spanned<Vec<Spanned<f64>>>>,
+    f0_hz: Option<Spanned<f64>>,
+    vowel: Option<Spanned<String>>,
+    formants: Option<Spanned<Vec<Spanned<[f64; 2]>>>>,
+    decay_s: Option<Spanned<f64>>,
+    path: Option<Spanned<String>>,
+    stretch_s: Option<Spanned<f64>>,
+}
+
+const KEYS: &[&str] = &[
+    "kind",
+    "sample_rate_hz",
+    "control_rate_hz",
+    "gating",
+    "crossfade_s",
+    "wav_format",
+    "motifs",
+];
+const MOTIF_KEYS: &[&str] = &[
+    "kind",
+    "hz",
+    "waveform",
+    "harmonics",
+    "f0_hz",
+    "vowel",
+    "formants",
+    "decay_s",
+    "path",
+    "stretch_s",
+];
+
+/// Peterson & Barney (1952) adult male formants F1, F2, F3 with 60–120 Hz bandwidths.
+fn vowel_formants(vowel: &str) -> Option<Vec<(f64, f64)>> {
+    Some(match vowel {
+        "a" => vec![(730.0, 90.0), (1090.0, 110.0), (2440.0, 120.0)],
+        "e" => vec![(530.0, 80.0), (1840.0, 100.0), (2480.0, 120.0)],
+        "i" => vec![(270.0, 60.0), (2290.0, 100.0), (3010.0, 120.0)],
+        "o" => vec![(570.0, 80.0), (840.0, 100.0), (2410.0, 120.0)],
+        "u" => vec![(300.0, 60.0), (870.0, 100.0), (2240.0, 120.0)],
+        _ => return None,
+    })
+}
+
+impl AudioConfig {
+    /// Read and check the `[backend]` table of an audio config (clips are read here, relative
+    /// to the config's folder).
+    ///
+    /// ```
+    /// use engine::config::{BackendTable, Source};
+    /// let text = "[backend]\nkind = \"audio\"\n[[backend.motifs]]\nkind = \"tone\"\nhz = 440.0\n";
+    /// let t = BackendTable { source: Source::new("a.toml".as_ref(), text), motifs: Some(1) };
+    /// let cfg = motifs_audio::AudioConfig::parse(&t).unwrap();
+    /// assert_eq!(cfg.sample_rate_hz, 44100.0);
+    /// let bad = text.replace("hz = 440.0", "hz = 440.0\nspeed_mps = 0.1");
+    /// let t = BackendTable { source: Source::new("a.toml".as_ref(), &bad), motifs: Some(1) };
+    /// assert!(motifs_audio::AudioConfig::parse(&t).unwrap_err().to_string()
+    ///     .starts_with("a.toml:6:1: backend.motifs[0].speed_mps: not an audio motif key"));
+    /// ```
+    ///
+    /// # Errors
+    /// A key of another kind, a value out of range, an unreadable clip.
+    pub fn parse(table: &BackendTable<'_>) -> Result<Self> {
+        table.allow_keys("backend", KEYS, "an audio key")?;
+        table.allow_keys("backend.motifs", MOTIF_KEYS, "an audio motif key")?;
+        let raw = table.deserialize::<RawAudio>()?;
+        let src = table.source;
+        let b = raw.get_ref();
+        let rate = src.scalar(
+            "backend.sample_rate_hz",
+            &b.sample_rate_hz,
+            44100.0,
+            |v| (8000.0..=192000.0).contains(&v),
+            "8000 ≤ rate ≤ 192000 Hz",
+        )?;
+        let control_rate_hz = src.scalar(
+            "backend.control_rate_hz",
+            &b.control_rate_hz,
+            DEFAULT_CONTROL_RATE_HZ,
+            |v| (1.0..=48000.0).contains(&v),
+            "1 ≤ rate ≤ 48000 Hz",
+        )?;
+        let crossfade = src.scalar(
+            "backend.crossfade_s",
+            &b.crossfade_s,
+            0.04,
+            |v| v > 0.0 && v <= 1.0,
+            "0 < crossfade ≤ 1 s",
+        )?;
+        let gating = match src.choice(
+            "backend.gating",
+            &b.gating,
+            &["argmax", "amplitude"],
+            "gating",
+            raw.span(),
+        )? {
+            "amplitude" => Gating::Amplitude,
+            _ => Gating::Argmax {
+                crossfade_s: crossfade,
+            },
+        };
+        let wav_format = match src.choice(
+            "backend.wav_format",
+            &b.wav_format,
+            &["pcm16", "float32"],
+            "format",
+            raw.span(),
+        )? {
+            "float32" => SampleFormat::Float32,
+            _ => SampleFormat::Pcm16,
+        };
+        let Some(list) = &b.motifs else {
+            return src.error(
+                raw.span(),
+                "backend.motifs",
+                format!(
+                    "missing: audio needs one [[backend.motifs]] entry per motif ({})",
+                    table.motifs.unwrap_or(0)
+                ),
+            );
+        };
+        table.check_motif_count("backend.motifs", list.span(), list.get_ref().len())?;
+        let mut sounds = Vec::new();
+        let mut kinds = Vec::new();
+        for (j, m) in list.get_ref().iter().enumerate() {
+            sounds.push(sound(&src, j, m, 0.5 * rate)?);
+            kinds.push(m.get_ref().kind.get_ref().clone());
+        }
+        Ok(Self {
+            sounds,
+            motif_kinds: kinds,
+            gating,
+            sample_rate_hz: rate,
+            control_rate_hz,
+            wav_format,
+        })
+    }
+}
+
+fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Result<Sound> {
+    let raw = m.get_ref();
+    let key = format!("backend.motifs[{j}]");
+    let need = |v: &Option<Spanned<f64>>, name: &str| -> Result<f64> {
+        match v {
+            Some(x) => {
+                let val = *x.get_ref();
+                if val > 0.0 && val < nyquist {
+                    Ok(val)
+                } else {
+                    src.error(
+                        x.span(),
+                        format!("{key}.{name}"),
+                        format!(
+                            "{val} is out of range: allowed 0 < Hz < {nyquist} (half the sample rate)"
+                        ),
+                    )
+                }
+            }
+            None => src.error(m.span(), format!("{key}.{name}"), "missing"),
+        }
+    };
+    Ok(match raw.kind.get_ref().as_str() {
+        "tone" => {
+            let hz = need(&raw.hz, "hz")?;
+            match &raw.harmonics {
+                Some(h) => Sound::Tone {
+                    hz,
+                    partials: h.get_ref().iter().map(|v| *v.get_ref()).collect(),
+                },
+                None => {
+                    let waveform = match src.choice(
+                        &format!("{key}.waveform"),
+                        &raw.waveform,
+                        &["sine", "square", "saw", "triangle"],
+                        "waveform",
+                        m.span(),
+                    )? {
+                        "square" => Waveform::Square,
+                        "saw" => Waveform::Saw,
+                        "triangle" => Waveform::Triangle,
+                        _ => Waveform::Sine,
+                    };
+                    Sound::tone(hz, waveform, nyquist)
+                }
+            }
+        }
+        "vowel" => {
+            let f0_hz = need(&raw.f0_hz, "f0_hz")?;
+            let formants = match (&raw.formants, &raw.vowel) {
+                (Some(f), _) => f
+                    .get_ref()
+                    .iter()
+                    .map(|p| (p.get_ref()[0], p.get_ref()[1]))
+                    .collect(),
+                (None, Some(v)) => match vowel_formants(v.get_ref()) {
+                    Some(f) => f,
+                    None => {
+                        return src.error(
+                            v.span(),
+                            format!("{key}.vowel"),
+                            format!(
+                                "{:?} is not a vowel: allowed a, e, i, o, u (or give formants = [[hz, bandwidth], …])",
+                                v.get_ref()
+                            ),
+                        );
+                    }
+                },
+                (None, None) => {
+                    return src.error(
+                        m.span(),
+                        format!("{key}.vowel"),
+                        "missing: give vowel = \"a\" … or formants = [[hz, bandwidth], …]",
+                    );
+                }
+            };
+            Sound::Vowel { f0_hz, formants }
+        }
+        "noise" => Sound::Noise {
+            decay_s: src.scalar(
+                &format!("{key}.decay_s"),
+                &raw.decay_s,
+                0.0,
+                |v| (0.0..=10.0).contains(&v),
+                "0 ≤ decay ≤ 10 s (0: steady)",
+            )?,
+        },
+        "clip" => {
+            let Some(p) = &raw.path else {
+                return src.error(
+                    m.span(),
+                    format!("{key}.path"),
+                    "missing: the WAV file the motif plays",
+                );
+            };
+            let audio = match crate::wav::read(&src.resolve(p.get_ref())) {
+                Ok(a) => a,
+                Err(e) => return src.error(p.span(), format!("{key}.path"), e.to_string()),
+            };
+            let stretch_s = raw.stretch_s.as_ref().map(|s| *s.get_ref());
+            if let Some(s) = stretch_s.filter(|s| !(*s > 0.0 && s.is_finite())) {
+                return src.error(
+                    m.span(),
+                    format!("{key}.stretch_s"),
+                    format!("{s} is out of range: allowed a duration > 0 s"),
+                );
+            }
+            Sound::Clip {
+                samples: audio.to_mono(),
+                sample_rate: audio.sample_rate as f64,
+                looped: stretch_s.is_none(),
+                stretch_s: stretch_s.unwrap_or(1.0),
+            }
+        }
+        "straight" | "left" | "right" | "spin" => {
+            return src.error(
+                raw.kind.span(),
+                format!("{key}.kind"),
+                format!(
+                    "{:?} is a robot motif: allowed for audio tone, vowel, noise, clip",
+                    raw.kind.get_ref()
+                ),
+            );
+        }
+        other => {
+            return src.error(
+                raw.kind.span(),
+                format!("{key}.kind"),
+                format!("{other:?} is not a sound: allowed tone, vowel, noise, clip"),
+            );
+        }
+    })
+}

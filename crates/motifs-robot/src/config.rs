@@ -1,0 +1,339 @@
+//! The robot's `[backend]` table (`kind = "robot"`): typed parameters with their defaults and
+//! ranges, every error located.
+//!
+//! | key | default | range |
+//! |---|---|---|
+//! | `selection` | `"argmax"` | `"argmax"` (paper eq. 24) or `"blend"` |
+//! | `arena_m` | `[8.0, 3.5]` | two lengths > 0 m |
+//! | `start` | the arena's centre, heading 0 | x m, y m, heading rad |
+//! | `control_rate_hz` | 50 | 0 < rate ≤ 10000 Hz |
+//! | `wheel_noise_mps` | 0 | 0 ≤ noise < 1 m/s |
+//! | `camera_rate_hz` | 10 | 0 < rate ≤ 1000 Hz |
+//! | `camera_noise_m` | 0 | 0 ≤ noise < 1 m |
+//! | `smoothing_s` | 0.3 | 0 < half-window ≤ 60 s |
+//! | `platform.*` | the Pioneer 3DX's | lengths, speeds, rates > 0 |
+//! | `[[backend.motifs]]` | — | one per motif: `kind` straight/left/right/spin, `speed_mps`, `radius_m`, `turn_rate_deg_s` |
+
+use crate::pioneer::{MotifKind, Platform, WheelCommand};
+use crate::robot::Selection;
+use crate::units::{Meters, MetersPerSecond, RadiansPerSecond};
+use engine::config::{BackendTable, Result};
+use serde::Deserialize;
+use toml::Spanned;
+
+/// The validated robot backend.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotConfig {
+    /// Platform geometry and limits.
+    pub platform: Platform,
+    /// One command per motif, motif 1 first.
+    pub motifs: Vec<WheelCommand>,
+    /// The motif kinds as written (for pictures).
+    pub motif_kinds: Vec<String>,
+    /// Argmax or blend.
+    pub selection: Selection,
+    /// Arena width and height, m.
+    pub arena_m: [f64; 2],
+    /// Start pose (x m, y m, heading rad).
+    pub start: [f64; 3],
+    /// Rate at which the activity drives the wheels, Hz.
+    pub control_rate_hz: f64,
+    /// Standard deviation of wheel-speed noise, m/s.
+    pub wheel_noise_mps: f64,
+    /// Rate of the camera observing the paths, Hz.
+    pub camera_rate_hz: f64,
+    /// Standard deviation of the camera's position noise, m.
+    pub camera_noise_m: f64,
+    /// Half-width of the Savitzky–Golay smoothing window, s.
+    pub smoothing_s: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRobot {
+    #[allow(dead_code)]
+    kind: String,
+    selection: Option<Spanned<String>>,
+    arena_m: Option<Spanned<Vec<Spanned<f64>>>>,
+    start: Option<Spanned<Vec<Spanned<f64>>>>,
+    control_rate_hz: Option<Spanned<f64>>,
+    wheel_noise_mps: Option<Spanned<f64>>,
+    camera_rate_hz: Option<Spanned<f64>>,
+    camera_noise_m: Option<Spanned<f64>>,
+    smoothing_s: Option<Spanned<f64>>,
+    platform: Option<RawPlatform>,
+    motifs: Option<Spanned<Vec<Spanned<RawMotif>>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPlatform {
+    wheel_radius_m: Option<Spanned<f64>>,
+    wheel_separation_m: Option<Spanned<f64>>,
+    max_speed_mps: Option<Spanned<f64>>,
+    max_turn_rate_deg_s: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMotif {
+    kind: Spanned<String>,
+    speed_mps: Option<Spanned<f64>>,
+    radius_m: Option<Spanned<f64>>,
+    turn_rate_deg_s: Option<Spanned<f64>>,
+}
+
+const KEYS: &[&str] = &[
+    "kind",
+    "selection",
+    "arena_m",
+    "start",
+    "control_rate_hz",
+    "wheel_noise_mps",
+    "camera_rate_hz",
+    "camera_noise_m",
+    "smoothing_s",
+    "platform",
+    "motifs",
+];
+const PLATFORM_KEYS: &[&str] = &[
+    "wheel_radius_m",
+    "wheel_separation_m",
+    "max_speed_mps",
+    "max_turn_rate_deg_s",
+];
+const MOTIF_KEYS: &[&str] = &["kind", "speed_mps", "radius_m", "turn_rate_deg_s"];
+
+impl RobotConfig {
+    /// Read and check the `[backend]` table of a robot config.
+    ///
+    /// ```
+    /// use engine::config::{BackendTable, Source};
+    /// let text = "[backend]\nkind = \"robot\"\n[[backend.motifs]]\nkind = \"straight\"\nspeed_mps = 0.1\n";
+    /// let t = BackendTable { source: Source::new("r.toml".as_ref(), text), motifs: Some(1) };
+    /// let cfg = motifs_robot::RobotConfig::parse(&t).unwrap();
+    /// assert_eq!(cfg.control_rate_hz, 50.0);
+    /// let bad = "[backend]\nkind = \"robot\"\ngating = \"argmax\"\n";
+    /// let t = BackendTable { source: Source::new("r.toml".as_ref(), bad), motifs: Some(1) };
+    /// assert!(motifs_robot::RobotConfig::parse(&t).unwrap_err().to_string()
+    ///     .starts_with("r.toml:3:1: backend.gating: not a robot key"));
+    /// ```
+    ///
+    /// # Errors
+    /// A key of another kind, a value out of range, a motif the platform cannot drive.
+    pub fn parse(table: &BackendTable<'_>) -> Result<Self> {
+        table.allow_keys("backend", KEYS, "a robot key")?;
+        table.allow_keys("backend.platform", PLATFORM_KEYS, "a platform key")?;
+        table.allow_keys("backend.motifs", MOTIF_KEYS, "a robot motif key")?;
+        let raw = table.deserialize::<RawRobot>()?;
+        let src = table.source;
+        let b = raw.get_ref();
+        let pos = |v: f64| v > 0.0 && v.is_finite();
+        let platform = platform(table, b.platform.as_ref())?;
+        let Some(list) = &b.motifs else {
+            return src.error(
+                raw.span(),
+                "backend.motifs",
+                format!(
+                    "missing: a robot needs one [[backend.motifs]] entry per motif ({})",
+                    table.motifs.unwrap_or(0)
+                ),
+            );
+        };
+        table.check_motif_count("backend.motifs", list.span(), list.get_ref().len())?;
+        let mut motifs = Vec::with_capacity(list.get_ref().len());
+        let mut kinds = Vec::with_capacity(list.get_ref().len());
+        for (j, m) in list.get_ref().iter().enumerate() {
+            motifs.push(motif(table, j, m, &platform)?);
+            kinds.push(m.get_ref().kind.get_ref().clone());
+        }
+        let selection = match src.choice(
+            "backend.selection",
+            &b.selection,
+            &["argmax", "blend"],
+            "selection",
+            raw.span(),
+        )? {
+            "blend" => Selection::Blend,
+            _ => Selection::Argmax,
+        };
+        let arena = fixed_list(table, "backend.arena_m", &b.arena_m, vec![8.0, 3.5])?;
+        if !arena.iter().all(|&a| pos(a)) {
+            return src.error(
+                b.arena_m.as_ref().map_or(raw.span(), |a| a.span()),
+                "backend.arena_m",
+                "allowed two lengths > 0 m (width, height)",
+            );
+        }
+        let start = fixed_list(
+            table,
+            "backend.start",
+            &b.start,
+            vec![arena[0] / 2.0, arena[1] / 2.0, 0.0],
+        )?;
+        let nonneg = |v: f64| (0.0..1.0).contains(&v);
+        Ok(Self {
+            platform,
+            motifs,
+            motif_kinds: kinds,
+            selection,
+            arena_m: [arena[0], arena[1]],
+            start: [start[0], start[1], start[2]],
+            control_rate_hz: src.scalar(
+                "backend.control_rate_hz",
+                &b.control_rate_hz,
+                50.0,
+                |v| v > 0.0 && v <= 1e4,
+                "0 < rate ≤ 10000 Hz",
+            )?,
+            wheel_noise_mps: src.scalar(
+                "backend.wheel_noise_mps",
+                &b.wheel_noise_mps,
+                0.0,
+                nonneg,
+                "0 ≤ noise < 1 m/s",
+            )?,
+            camera_rate_hz: src.scalar(
+                "backend.camera_rate_hz",
+                &b.camera_rate_hz,
+                10.0,
+                |v| v > 0.0 && v <= 1e3,
+                "0 < rate ≤ 1000 Hz",
+            )?,
+            camera_noise_m: src.scalar(
+                "backend.camera_noise_m",
+                &b.camera_noise_m,
+                0.0,
+                nonneg,
+                "0 ≤ noise < 1 m",
+            )?,
+            smoothing_s: src.scalar(
+                "backend.smoothing_s",
+                &b.smoothing_s,
+                0.3,
+                |v| v > 0.0 && v <= 60.0,
+                "0 < half-window ≤ 60 s",
+            )?,
+        })
+    }
+}
+
+/// Every platform quantity is a positive finite number, defaulting to the Pioneer's.
+fn platform(table: &BackendTable<'_>, raw: Option<&RawPlatform>) -> Result<Platform> {
+    let defaults = Platform::default();
+    let Some(p) = raw else {
+        return Ok(defaults);
+    };
+    let positive = |key: &str, v: &Option<Spanned<f64>>, default: f64, allowed: &str| {
+        let key = format!("backend.platform.{key}");
+        table
+            .source
+            .scalar(&key, v, default, |v| v > 0.0 && v.is_finite(), allowed)
+    };
+    Ok(Platform {
+        wheel_radius: Meters(positive(
+            "wheel_radius_m",
+            &p.wheel_radius_m,
+            defaults.wheel_radius.value(),
+            "a length > 0 m",
+        )?),
+        wheel_separation: Meters(positive(
+            "wheel_separation_m",
+            &p.wheel_separation_m,
+            defaults.wheel_separation.value(),
+            "a length > 0 m",
+        )?),
+        max_speed: MetersPerSecond(positive(
+            "max_speed_mps",
+            &p.max_speed_mps,
+            defaults.max_speed.value(),
+            "a speed > 0 m/s",
+        )?),
+        max_turn_rate: RadiansPerSecond(
+            positive(
+                "max_turn_rate_deg_s",
+                &p.max_turn_rate_deg_s,
+                defaults.max_turn_rate.value().to_degrees(),
+                "a rate > 0 °/s",
+            )?
+            .to_radians(),
+        ),
+    })
+}
+
+fn motif(
+    table: &BackendTable<'_>,
+    j: usize,
+    m: &Spanned<RawMotif>,
+    platform: &Platform,
+) -> Result<WheelCommand> {
+    let src = table.source;
+    let raw = m.get_ref();
+    let key = format!("backend.motifs[{j}]");
+    let kind = match raw.kind.get_ref().as_str() {
+        "straight" => MotifKind::Straight,
+        "left" => MotifKind::Left,
+        "right" => MotifKind::Right,
+        "spin" => MotifKind::Spin,
+        other => {
+            return src.error(
+                raw.kind.span(),
+                format!("{key}.kind"),
+                format!(
+                    "{other:?} is not a motif: allowed \"straight\", \"left\", \"right\", \"spin\""
+                ),
+            );
+        }
+    };
+    let speed = match kind {
+        MotifKind::Spin => match &raw.turn_rate_deg_s {
+            Some(r) => r.get_ref().to_radians(),
+            None => {
+                return src.error(
+                    m.span(),
+                    format!("{key}.turn_rate_deg_s"),
+                    "missing: a spin needs turn_rate_deg_s (positive: left)",
+                );
+            }
+        },
+        _ => match &raw.speed_mps {
+            Some(v) => *v.get_ref(),
+            None => {
+                return src.error(
+                    m.span(),
+                    format!("{key}.speed_mps"),
+                    "missing: the motif's linear speed in m/s (negative: reverse)",
+                );
+            }
+        },
+    };
+    let radius = raw.radius_m.as_ref().map(|r| *r.get_ref());
+    match WheelCommand::new(kind, speed, radius, platform) {
+        Ok(c) => Ok(c),
+        Err(e) => src.error(m.span(), key, e.to_string()),
+    }
+}
+
+/// A fixed-length list of numbers, else `default`.
+fn fixed_list(
+    table: &BackendTable<'_>,
+    key: &str,
+    v: &Option<Spanned<Vec<Spanned<f64>>>>,
+    default: Vec<f64>,
+) -> Result<Vec<f64>> {
+    let Some(list) = v else {
+        return Ok(default);
+    };
+    let len = default.len();
+    if list.get_ref().len() != len {
+        return table.source.error(
+            list.span(),
+            key,
+            format!(
+                "has {} entries: allowed exactly {len}",
+                list.get_ref().len()
+            ),
+        );
+    }
+    Ok(list.get_ref().iter().map(|x| *x.get_ref()).collect())
+}

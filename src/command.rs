@@ -1,0 +1,129 @@
+//! `mimic run` and `mimic render` as commands: the config loaded, flags applied, the run, what
+//! is printed and the exit status.
+
+use crate::config::Config;
+use crate::error::Result;
+use crate::registry::Registry;
+use crate::session::{RunOptions, output_folder, run_observed};
+use std::path::Path;
+
+/// `mimic run`: load, override from flags, run, report.
+///
+/// # Errors
+/// As [`Config::load`] and [`crate::session::run`].
+pub fn run_command(
+    path: &Path,
+    out: Option<&Path>,
+    periods: Option<usize>,
+    quiet: bool,
+    json: bool,
+) -> Result<()> {
+    run_command_with(
+        path,
+        &RunFlags {
+            out,
+            periods,
+            seed: None,
+            quiet,
+            json,
+            teacher_only: false,
+        },
+        &Registry::default(),
+    )
+}
+
+/// Flags of `mimic run` and `mimic render` that override the config.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunFlags<'a> {
+    /// `--out`.
+    pub out: Option<&'a Path>,
+    /// `--periods`.
+    pub periods: Option<usize>,
+    /// `--seed` (the learner's).
+    pub seed: Option<u64>,
+    /// `--quiet`.
+    pub quiet: bool,
+    /// `--json`.
+    pub json: bool,
+    /// `mimic render`: the teacher alone.
+    pub teacher_only: bool,
+}
+
+/// `mimic run` / `mimic render` with all flags.
+///
+/// # Errors
+/// As [`Config::load`] and [`crate::session::run`].
+pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> Result<()> {
+    let (out, periods, quiet, json) = (flags.out, flags.periods, flags.quiet, flags.json);
+    let mut cfg = Config::load_with(path, registry)?;
+    if let Some(seed) = flags.seed {
+        match cfg.learner.as_mut() {
+            Some(l) => l.seed = seed,
+            None => {
+                return Err(crate::error::MimicError::Flag {
+                    flag: "--seed",
+                    message: "the config has no [learner] to seed".into(),
+                });
+            }
+        }
+    }
+    if let Some(p) = periods {
+        if p == 0 {
+            return Err(crate::error::MimicError::Flag {
+                flag: "--periods",
+                message: "0 is out of range: allowed 1..=100000".into(),
+            });
+        }
+        cfg.run.periods = p;
+    }
+    let folder = output_folder(&cfg, out);
+    let options = RunOptions {
+        progress: !quiet && !json,
+        teacher_only: flags.teacher_only,
+    };
+    let result = run_observed(&cfg, &folder, &options, &mut [])?;
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&result.summary).unwrap_or_default()
+        );
+    } else if !quiet {
+        let t = &result.summary.teacher;
+        println!("teacher  order {:?}  period {:.4} s", t.order, t.period_s);
+        println!(
+            "         durations_s {:?}",
+            t.durations_s
+                .iter()
+                .map(|d| (d * 1e4).round() / 1e4)
+                .collect::<Vec<_>>()
+        );
+        if let (Some(l), Some(r), Some(tm)) = (
+            &result.summary.learner,
+            &result.summary.rewiring,
+            &result.summary.timing,
+        ) {
+            println!(
+                "learner  order {:?}  iterations {:?} (bound {})  phase {}",
+                l.order, r.iterations, r.bound, l.phase
+            );
+            println!(
+                "         max |γ−α| {:.3e}  κ {:?}  periods to 1e-3 {:?}",
+                tm.max_gamma_error, tm.kappa, tm.periods_to_1e_3
+            );
+        }
+        println!(
+            "wrote    {}/ ({})",
+            result.out.display(),
+            result.summary.files.join(", ")
+        );
+    }
+    if let Some(r) = &result.summary.rewiring
+        && !r.converged
+    {
+        return Err(crate::error::MimicError::NotLearned {
+            periods: cfg.run.periods,
+            out: result.out.clone(),
+        });
+    }
+    Ok(())
+}

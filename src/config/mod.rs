@@ -1,0 +1,350 @@
+//! The TOML config of a teacher/learner pair: the generic sections (`[network]`, `[teacher]`,
+//! `[learner]`, `[run]`) parsed with serde and validated into domain types, and `[backend]`
+//! handed to the plug-in of its `kind`. Every error names the file, line, column and key (see
+//! `configs/README.md`). Parsing reads the config (and a backend's own files, e.g. clips) and
+//! nothing else: a recorded teacher is listened to when the run starts ([`Config::prepare`]).
+
+mod sections;
+
+use crate::error::{MimicError, Result};
+use crate::registry::Registry;
+use engine::config::{BackendTable, Location, Source};
+use engine::plugin::{Backend, HeardRecording};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use toml::Spanned;
+use wlc::{Couplings, Pathway};
+
+pub use sections::{
+    DEFAULT_EPSILON, DEFAULT_LEARNER_RATE_HZ, DEFAULT_PERIODS, DEFAULT_SAMPLE_RATE_HZ,
+    DEFAULT_TIME_SCALE_S, GAMMA0_RANGE,
+};
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawConfig {
+    network: Option<sections::RawNetwork>,
+    teacher: Spanned<sections::RawTeacher>,
+    learner: Option<Spanned<sections::RawLearner>>,
+    run: Option<sections::RawRun>,
+    backend: Option<Spanned<RawBackendKind>>,
+}
+
+/// Only `kind` is read here; the rest of `[backend]` belongs to the plug-in.
+#[derive(Debug, Deserialize)]
+struct RawBackendKind {
+    kind: Spanned<String>,
+}
+
+/// How the teacher's rhythm is given.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TeacherRhythm {
+    /// Couplings α per neuron (`teacher.alpha`).
+    Alpha(Couplings),
+    /// Target on-times in seconds per neuron (`teacher.durations_s`), calibrated at run time.
+    Durations(Vec<f64>),
+}
+
+/// The validated teacher section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TeacherConfig {
+    /// The motif order as written (1-based).
+    pub order: Vec<usize>,
+    /// The same as a pathway.
+    pub pathway: Pathway,
+    /// α or durations.
+    pub rhythm: TeacherRhythm,
+}
+
+/// Where the teacher comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TeacherInput {
+    /// Order and rhythm given in the config.
+    Given(TeacherConfig),
+    /// `teacher.recording`: heard when the run starts.
+    Recording {
+        /// The file, relative to the working directory.
+        file: PathBuf,
+        /// Where the config names it.
+        location: Location,
+    },
+}
+
+/// The validated learner section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LearnerSection {
+    /// Seed of γ0 and of the observation noise.
+    pub seed: u64,
+    /// γ0 when given (else drawn from the seed).
+    pub gamma0: Option<Vec<f64>>,
+    /// σ0 as written (1-based), when given.
+    pub initial_order: Option<Vec<usize>>,
+    /// Observation rate, Hz (samples per second of teacher behaviour).
+    pub sample_rate_hz: f64,
+    /// Standard deviation of additive Gaussian observation noise on x.
+    pub noise: f64,
+}
+
+impl LearnerSection {
+    /// γ0: as given, else drawn uniformly from [`GAMMA0_RANGE`] with the learner's seed.
+    ///
+    /// ```
+    /// let cfg = mimic::config::Config::parse("p.toml".as_ref(),
+    ///     "[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 0.6, 0.8]\n[learner]\nseed = 4\n").unwrap();
+    /// let g = cfg.learner.unwrap().gamma0(3);
+    /// assert!(g.iter().all(|v| (0.05..2.5).contains(v)));
+    /// ```
+    pub fn gamma0(&self, n: usize) -> Vec<f64> {
+        use rand::{RngExt, SeedableRng};
+        self.gamma0.clone().unwrap_or_else(|| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.seed);
+            (0..n)
+                .map(|_| rng.random_range(GAMMA0_RANGE.0..GAMMA0_RANGE.1))
+                .collect()
+        })
+    }
+}
+
+/// The validated run section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunConfig {
+    /// Teacher periods to simulate.
+    pub periods: usize,
+    /// Output folder, if the config names one (relative to the working directory).
+    pub out: Option<PathBuf>,
+    /// Sample rate of the activity outputs, Hz.
+    pub sample_rate_hz: f64,
+}
+
+/// The `[backend]` of a config: its kind and the plug-in's validated parameters.
+#[derive(Debug, Clone)]
+pub struct BackendChoice {
+    /// `backend.kind`.
+    pub kind: String,
+    /// The plug-in's parameters.
+    pub backend: Arc<dyn Backend>,
+}
+
+/// A whole validated config.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// The file's stem: the default output folder is `out/<name>/`.
+    pub name: String,
+    /// The file's text, echoed into `summary.json`.
+    pub source: String,
+    /// ε of both networks.
+    pub epsilon: f64,
+    /// Seconds per model time unit, when given.
+    pub time_scale_s: Option<f64>,
+    /// The teacher.
+    pub teacher: TeacherInput,
+    /// The learner, when the config has one.
+    pub learner: Option<LearnerSection>,
+    /// The run.
+    pub run: RunConfig,
+    /// The motif backend (`None` for `kind = "none"` or no `[backend]`).
+    pub backend: Option<BackendChoice>,
+}
+
+/// A config ready to run: the teacher known (heard, for a recording).
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The teacher's order and rhythm.
+    pub teacher: TeacherConfig,
+    /// What was heard in `teacher.recording`.
+    pub heard: Option<HeardRecording>,
+}
+
+impl Config {
+    /// Read and validate a config file with the default plug-ins.
+    ///
+    /// # Errors
+    /// [`MimicError::Read`] when the file cannot be read, [`MimicError::Syntax`] for TOML or
+    /// schema errors (types, unknown keys), [`MimicError::Config`] for values out of range.
+    pub fn load(path: &Path) -> Result<Self> {
+        Self::load_with(path, &Registry::default())
+    }
+
+    /// [`Config::load`] with the plug-ins of `registry`.
+    ///
+    /// # Errors
+    /// As [`Config::load`].
+    pub fn load_with(path: &Path, registry: &Registry) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| MimicError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse_with(path, &text, registry)
+    }
+
+    /// Validate config text with the default plug-ins; `path` is used in messages and for the
+    /// default output name.
+    ///
+    /// ```
+    /// let cfg = mimic::config::Config::parse(
+    ///     std::path::Path::new("pair.toml"),
+    ///     "[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 0.6, 0.8]\n",
+    /// ).unwrap();
+    /// assert_eq!(cfg.n(), 3);
+    /// let err = mimic::config::Config::parse(
+    ///     std::path::Path::new("pair.toml"),
+    ///     "[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 1.6, 0.8]\n",
+    /// ).unwrap_err();
+    /// assert_eq!(err.to_string(),
+    ///     "pair.toml:3:15: teacher.alpha[1]: 1.6 is out of range: allowed the open interval (0, 1)");
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Config::load`].
+    pub fn parse(path: &Path, text: &str) -> Result<Self> {
+        Self::parse_with(path, text, &Registry::default())
+    }
+
+    /// [`Config::parse`] with the plug-ins of `registry`.
+    ///
+    /// # Errors
+    /// As [`Config::load`].
+    pub fn parse_with(path: &Path, text: &str, registry: &Registry) -> Result<Self> {
+        let src = Source::new(path, text);
+        let raw: RawConfig = toml::from_str(text).map_err(|e| src.syntax(&e))?;
+        let (epsilon, time_scale_s) = sections::network(&src, raw.network.as_ref())?;
+        let recording = raw.teacher.get_ref().recording.as_ref();
+        let teacher = match recording {
+            None => TeacherInput::Given(sections::teacher(&src, &raw.teacher)?),
+            Some(rec) => {
+                sections::no_rhythm_with_recording(&src, &raw.teacher, rec)?;
+                TeacherInput::Recording {
+                    file: src.resolve(rec.get_ref()),
+                    location: src.locate(rec.span().start),
+                }
+            }
+        };
+        let given_n = match &teacher {
+            TeacherInput::Given(t) => Some(t.order.len()),
+            TeacherInput::Recording { .. } => None,
+        };
+        let backend = match &raw.backend {
+            None => None,
+            Some(b) => backend(&src, registry, b, given_n)?,
+        };
+        let n = match (&teacher, &backend) {
+            (TeacherInput::Given(t), _) => t.order.len(),
+            (TeacherInput::Recording { .. }, Some(b)) if registry.reads_recordings(&b.kind) => {
+                b.backend.motif_count()
+            }
+            (TeacherInput::Recording { .. }, _) => {
+                let rec = recording.map_or(0..0, Spanned::span);
+                let readers = registry.recording_readers().join(", ");
+                return Ok(src.error(
+                    rec,
+                    "backend",
+                    format!("teacher.recording needs a [backend] whose kind can read recordings ({readers}), with the motifs to listen for"),
+                )?);
+            }
+        };
+        let learner = match &raw.learner {
+            Some(l) => Some(sections::learner(&src, l, n, recording.is_some())?),
+            None => None,
+        };
+        let run = sections::run(&src, raw.run.as_ref())?;
+        let name = path
+            .file_stem()
+            .map_or_else(|| "run".to_string(), |s| s.to_string_lossy().into_owned());
+        Ok(Self {
+            path: path.to_path_buf(),
+            name,
+            source: text.to_string(),
+            epsilon,
+            time_scale_s,
+            teacher,
+            learner,
+            run,
+            backend,
+        })
+    }
+
+    /// Number of neurons (motifs).
+    pub fn n(&self) -> usize {
+        match (&self.teacher, &self.backend) {
+            (TeacherInput::Given(t), _) => t.order.len(),
+            (TeacherInput::Recording { .. }, Some(b)) => b.backend.motif_count(),
+            (TeacherInput::Recording { .. }, None) => 0,
+        }
+    }
+
+    /// The teacher's order and rhythm: as given, or heard in the recording (which is read
+    /// now).
+    ///
+    /// # Errors
+    /// A recording that cannot be read or holds no complete cycle, located at
+    /// `teacher.recording`.
+    pub fn prepare(&self) -> Result<Prepared> {
+        match &self.teacher {
+            TeacherInput::Given(t) => Ok(Prepared {
+                teacher: t.clone(),
+                heard: None,
+            }),
+            TeacherInput::Recording { file, location } => {
+                let located = |message: String| MimicError::Config {
+                    location: location.clone(),
+                    key: "teacher.recording".into(),
+                    message,
+                };
+                let reader = self.backend.as_ref().map(|b| &b.backend);
+                let heard = match reader.and_then(|b| b.read_recording(file)) {
+                    Some(Ok(h)) => h,
+                    Some(Err(message)) => return Err(located(message)),
+                    None => return Err(located("the backend cannot read recordings".into())),
+                };
+                let order: Vec<i64> = heard.order.iter().map(|&j| j as i64).collect();
+                let pathway = Pathway::from_order(&order).map_err(|e| located(e.to_string()))?;
+                Ok(Prepared {
+                    teacher: TeacherConfig {
+                        order: heard.order.clone(),
+                        pathway,
+                        rhythm: TeacherRhythm::Durations(heard.durations_s.clone()),
+                    },
+                    heard: Some(heard),
+                })
+            }
+        }
+    }
+}
+
+/// `[backend]`: `none`, or the plug-in of its kind.
+fn backend(
+    src: &Source<'_>,
+    registry: &Registry,
+    raw: &Spanned<RawBackendKind>,
+    motifs: Option<usize>,
+) -> Result<Option<BackendChoice>> {
+    let kind = raw.get_ref().kind.get_ref().as_str();
+    let table = BackendTable {
+        source: *src,
+        motifs,
+    };
+    if kind == "none" {
+        table.allow_keys("backend", &["kind"], "a key of kind \"none\"")?;
+        return Ok(None);
+    }
+    let Some(plugin) = registry.get(kind) else {
+        let mut kinds: Vec<String> = registry.kinds().iter().map(|k| format!("{k:?}")).collect();
+        kinds.push("\"none\"".into());
+        return Ok(src.error(
+            raw.get_ref().kind.span(),
+            "backend.kind",
+            format!("{kind:?} is not a backend: allowed {}", kinds.join(", ")),
+        )?);
+    };
+    let backend = plugin.configure(&table)?;
+    Ok(Some(BackendChoice {
+        kind: kind.to_string(),
+        backend: Arc::from(backend),
+    }))
+}
+
+#[cfg(test)]
+mod tests;

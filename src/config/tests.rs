@@ -1,0 +1,58 @@
+//! Located errors and defaults of the generic sections.
+
+use super::*;
+
+fn err(text: &str) -> String {
+    Config::parse(Path::new("c.toml"), text)
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn located_errors_name_key_value_and_range() {
+    assert_eq!(
+        err("[teacher]\norder = [1, 2, 2]\nalpha = [0.5, 0.5, 0.5]\n"),
+        "c.toml:2:16: teacher.order: neuron 2 appears more than once (an order must be a permutation of 1..=3); the order lists every motif 1..=n exactly once"
+    );
+    assert!(
+        err("[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5]\n")
+            .starts_with("c.toml:3:9: teacher.alpha: has 2 entries")
+    );
+    assert!(
+        err("[network]\nepsilon = -1.0\n[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5, 0.5]\n")
+            .starts_with("c.toml:2:11: network.epsilon: -1 is out of range")
+    );
+    assert!(
+        err("[teacher]\norder = [1, 2, 3]\nalpah = [0.5, 0.5, 0.5]\n")
+            .contains("unknown field `alpah`")
+    );
+    assert!(err("[teacher]\norder = [1, 2, 3]\n").contains("give exactly one of alpha"));
+    assert!(
+        err("[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5, 0.5]\n[run]\nperiods = 0\n")
+            .starts_with("c.toml:5:11: run.periods: 0 is out of range")
+    );
+    assert!(
+        err("[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5, 0.5]\n[run]\nperiods = 2.5\n")
+            .starts_with("c.toml:5:11:")
+    );
+}
+
+#[test]
+fn defaults_apply() {
+    // Integers are accepted where seconds are expected.
+    let cfg = Config::parse(
+        Path::new("dir/pair.toml"),
+        "[teacher]\norder = [1, 2, 3]\ndurations_s = [1, 2, 3]\n",
+    )
+    .unwrap();
+    let TeacherInput::Given(teacher) = &cfg.teacher else {
+        panic!("a given teacher")
+    };
+    assert_eq!(
+        teacher.rhythm,
+        TeacherRhythm::Durations(vec![1.0, 2.0, 3.0])
+    );
+    assert_eq!(cfg.name, "pair");
+    assert_eq!(cfg.epsilon, DEFAULT_EPSILON);
+    assert_eq!(cfg.run.periods, DEFAULT_PERIODS);
+}

@@ -1,0 +1,357 @@
+//! `summary.json`: its sections (their keys are public surface: keep them) and how the
+//! learner's sections are computed from a run.
+
+use crate::config::LearnerSection;
+use crate::metrics;
+use crate::recorder::Recorder;
+use crate::teacher::Teacher;
+use engine::Outcome;
+use engine::plugin::{HeardRecording, Listening};
+use learning::{Learner, Phase};
+use serde::Serialize;
+use wlc::{Couplings, MeasureOptions, Network, Pathway, measure_durations};
+
+/// The teacher section of `summary.json` (keys are public surface: keep them).
+#[derive(Debug, Clone, Serialize)]
+pub struct TeacherSummary {
+    /// Motif order as configured, 1-based.
+    pub order: Vec<usize>,
+    /// The order observed on the limit cycle, 1-based, starting at motif 1.
+    pub observed_order: Vec<usize>,
+    /// α per motif (given or calibrated).
+    pub alpha: Vec<f64>,
+    /// On-time per motif in seconds, measured from the simulation.
+    pub durations_s: Vec<f64>,
+    /// Period in seconds, measured.
+    pub period_s: f64,
+    /// Target durations when the config gave `durations_s`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_durations_s: Option<Vec<f64>>,
+    /// Simulations the calibration needed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub calibration_simulations: Option<usize>,
+}
+
+/// The network section of `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct NetworkSummary {
+    /// Number of neurons (motifs).
+    pub n: usize,
+    /// ε.
+    pub epsilon: f64,
+    /// Seconds per model time unit.
+    pub time_scale_s: f64,
+    /// Integrator and tolerances used.
+    pub integrator: String,
+    /// Smallest and largest activity recorded: 0 < x ≤ 1 + ε.
+    pub x_range: [f64; 2],
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// mimic version that wrote it.
+    pub mimic_version: String,
+    /// The config file and its text.
+    pub config: ConfigEcho,
+    /// Network settings.
+    pub network: NetworkSummary,
+    /// The teacher.
+    pub teacher: TeacherSummary,
+    /// The learner, when the config has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub learner: Option<LearnerSummary>,
+    /// How the wiring was found.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rewiring: Option<RewiringSummary>,
+    /// How the durations were learned.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub timing: Option<TimingSummary>,
+    /// The backend's own sections (`metric` for the robot, `audio` for sound, …).
+    #[serde(flatten)]
+    pub backend: serde_json::Map<String, serde_json::Value>,
+    /// The backend's rows for the table of `report.html`.
+    #[serde(skip)]
+    pub backend_report: Vec<(String, String)>,
+    /// What was heard in `teacher.recording`, and which way the learner learned from it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recording: Option<RecordingSummary>,
+    /// Why the run stopped: `periods_done`, `end_of_recording`, `interrupted`.
+    pub stopped: String,
+    /// Periods simulated.
+    pub periods: usize,
+    /// Files written beside the summary.
+    pub files: Vec<String>,
+}
+
+/// The learner section of `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct LearnerSummary {
+    /// The learner's final wiring as an order, 1-based, starting at the teacher's first motif.
+    pub order: Vec<usize>,
+    /// Final couplings γ per motif.
+    pub gamma: Vec<f64>,
+    /// γ0 per motif.
+    pub gamma0: Vec<f64>,
+    /// On-times of the learner's final network, seconds per motif (`null` when it does not
+    /// cycle, e.g. wiring incomplete or some γ_j outside (0, 1)).
+    pub durations_s: Option<Vec<f64>>,
+    /// Relative error of each learned duration against the teacher's.
+    pub duration_errors: Option<Vec<f64>>,
+    /// The learner's own estimate of α: the intercepts δ1* of its last period's regressions
+    /// (paper App. B); averages out observation noise that the instantaneous γ carries.
+    pub alpha_estimate: Option<Vec<f64>>,
+    /// Restarts of the learner's own network when extreme γ made it too stiff to follow.
+    pub own_network_restarts: usize,
+    /// The teacher's period as the learner estimated it from the observations, seconds.
+    pub period_estimate_s: Option<f64>,
+    /// Final phase: warmup, rewiring, tuning or converged.
+    pub phase: String,
+    /// Observation rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Observation noise added (standard deviation of x).
+    pub noise: f64,
+    /// Noise standard deviation the learner estimated from its observations.
+    pub noise_estimate: f64,
+    /// Edge threshold in force at the end.
+    pub edge_threshold: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// The rewiring section of `summary.json` (paper Theorems 2–3).
+#[derive(Debug, Clone, Serialize)]
+pub struct RewiringSummary {
+    /// S1 iterations until the wiring was complete (`null` if it never was).
+    pub iterations: Option<usize>,
+    /// Theorem 3's bound, n − 1.
+    pub bound: usize,
+    /// Per S1 iteration, the newly confirmed edges as 1-based `[from, to]`.
+    pub edges_found: Vec<Vec<[usize; 2]>>,
+    /// Per S1 iteration, the largest residual e_j among accepted edges and the smallest among
+    /// rejected ones (`null` when there were none): the margin of the decision.
+    pub residual_margin: Vec<[Option<f64>; 2]>,
+    /// True when the learner's final wiring is the teacher's (W_y = W_x).
+    pub converged: bool,
+}
+
+/// The timing section of `summary.json` (paper Theorem 1).
+#[derive(Debug, Clone, Serialize)]
+pub struct TimingSummary {
+    /// κ = min_j ⟨p_j⟩ (paper eq. 13) estimated by the learner over its last full period,
+    /// per model time unit.
+    pub kappa: Option<f64>,
+    /// The decay rate of max_j |γ_j − α_j| measured over the tuning phase, per model time unit.
+    pub measured_decay_rate: Option<f64>,
+    /// max_j |γ_j − α_j| at the end.
+    pub max_gamma_error: f64,
+    /// Teacher periods until max_j |γ_j − α_j| < 1e-3 for good.
+    #[serde(rename = "periods_to_1e-3")]
+    pub periods_to_1e_3: Option<f64>,
+    /// Teacher periods until every γ_j is in (0, 1) for good.
+    pub periods_to_gamma_in_unit_interval: Option<f64>,
+    /// Teacher periods until the learner's own network follows the teacher's switches with a
+    /// constant phase lag (paper eq. 7).
+    pub periods_to_lock: Option<f64>,
+    /// That phase lag, seconds.
+    pub phase_lag_s: Option<f64>,
+}
+
+/// The config echo of a summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct ConfigEcho {
+    /// Path as given.
+    pub path: String,
+    /// Its text.
+    pub text: String,
+}
+
+/// One segment in `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SegmentSummary {
+    /// Motif, 1-based.
+    pub motif: usize,
+    /// Start, s.
+    pub start_s: f64,
+    /// End, s.
+    pub end_s: f64,
+}
+
+/// The `recording` section of `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct RecordingSummary {
+    /// The file.
+    pub file: String,
+    /// Its sample rate, Hz.
+    pub sample_rate_hz: u32,
+    /// "activity" (case a) or "segmentation" (case b).
+    pub listening: Listening,
+    /// Why that case.
+    pub why: String,
+    /// Median glide between motifs, s.
+    pub glide_s: f64,
+    /// The order heard, 1-based.
+    pub heard_order: Vec<usize>,
+    /// Mean duration per motif heard, s.
+    pub heard_durations_s: Vec<f64>,
+    /// The segmentation.
+    pub segments: Vec<SegmentSummary>,
+}
+
+impl RecordingSummary {
+    /// The summary of what was heard.
+    pub fn of(h: &HeardRecording) -> Self {
+        Self {
+            file: h.file.display().to_string(),
+            sample_rate_hz: h.sample_rate_hz,
+            listening: h.listening,
+            why: h.why.clone(),
+            glide_s: h.glide_s,
+            heard_order: h.order.clone(),
+            heard_durations_s: h.durations_s.clone(),
+            segments: h
+                .segments
+                .iter()
+                .map(|s| SegmentSummary {
+                    motif: s.motif + 1,
+                    start_s: s.start_s,
+                    end_s: s.end_s,
+                })
+                .collect(),
+        }
+    }
+}
+
+/// The phase as `summary.json` writes it.
+pub fn phase_name(p: Phase) -> String {
+    match p {
+        Phase::Warmup => "warmup".into(),
+        Phase::Rewiring { iteration } => format!("rewiring (iteration {iteration})"),
+        Phase::Tuning => "tuning".into(),
+        Phase::Converged => "converged".into(),
+    }
+}
+
+/// The learner, rewiring and timing sections of a run with a learner (`first`: the teacher's
+/// first motif, 0-based, where the learned order is written from).
+pub fn learned_sections(
+    epsilon: f64,
+    teacher: &Teacher,
+    section: &LearnerSection,
+    rec: &Recorder,
+    outcome: &Outcome,
+    l: &Learner,
+    first: usize,
+) -> (LearnerSummary, RewiringSummary, TimingSummary) {
+    let n = teacher.network.len();
+    let scale = teacher.time_scale_s;
+    let period_s = teacher.period_s();
+    let alpha = teacher.network.couplings();
+    let sigma = l.sigma().to_vec();
+    let wiring_right = sigma.as_slice() == teacher.network.pathway().successors();
+    // The learner's own rhythm, measured afresh from its final network when it can cycle.
+    let durations_s = Pathway::from_successors(sigma.clone())
+        .ok()
+        .filter(|p| p.is_hamiltonian())
+        .and_then(|p| {
+            Network::new(p, Couplings::any_finite(l.gamma().to_vec()).ok()?, epsilon).ok()
+        })
+        .filter(|_| l.gamma().iter().all(|g| *g > 0.0 && *g < 1.0))
+        .and_then(|net| measure_durations(&net, &MeasureOptions::default()).ok())
+        .map(|d| d.seconds(scale));
+    let teacher_d = teacher.durations.seconds(scale);
+    let duration_errors = durations_s
+        .as_ref()
+        .map(|d| d.iter().zip(&teacher_d).map(|(a, b)| (a - b) / b).collect());
+    let rewiring_reports: Vec<&learning::IterationReport> = l
+        .events()
+        .iter()
+        .filter(|r| matches!(r.phase, Phase::Rewiring { .. }))
+        .collect();
+    let edges_found = rewiring_reports
+        .iter()
+        .map(|r| r.newly_found.iter().map(|&(a, b)| [a + 1, b + 1]).collect())
+        .collect();
+    let residual_margin = rewiring_reports
+        .iter()
+        .map(|r| {
+            let accepted = |j: usize| !r.wrong.iter().any(|e| e.0 == j);
+            let max_true = (0..n)
+                .filter(|&j| accepted(j))
+                .map(|j| r.fits[j].residual)
+                .reduce(f64::max);
+            let min_false = (0..n)
+                .filter(|&j| !accepted(j))
+                .map(|j| r.fits[j].residual)
+                .reduce(f64::min);
+            [max_true, min_false]
+        })
+        .collect();
+    let times = &rec.teacher.trace.t;
+    let err = |g: &Vec<f64>| metrics::max_abs_error(g, alpha);
+    let max_gamma_error = metrics::max_abs_error(l.gamma(), alpha);
+    // Decay rate from the error at the ends of the tuning periods (model units).
+    let tuning_points: Vec<(f64, f64)> = l
+        .events()
+        .iter()
+        .filter(|r| matches!(r.phase, Phase::Tuning | Phase::Converged))
+        .filter_map(|r| {
+            let k = times.iter().position(|&t| t >= r.t_end * scale)?;
+            Some((r.t_end, err(&rec.gamma[k])))
+        })
+        .collect();
+    let measured_decay_rate = metrics::log_slope(&tuning_points, 1e-11).map(|s| -s);
+    let lock = metrics::lock_time(
+        &outcome.teacher_switches,
+        &outcome.learner_switches,
+        0.02 * period_s,
+    );
+    let phase_lag_s = lock.and_then(|_| {
+        let last = outcome.learner_switches.last()?;
+        let t =
+            outcome.teacher_switches.iter().rev().find(|t| {
+                t.from == last.from && t.to == last.to && t.t <= last.t + 0.02 * period_s
+            })?;
+        Some(last.t - t.t)
+    });
+    (
+        LearnerSummary {
+            order: metrics::order_from(&sigma, first),
+            gamma: l.gamma().to_vec(),
+            gamma0: rec.gamma0.clone(),
+            durations_s,
+            duration_errors,
+            alpha_estimate: l
+                .last_fits()
+                .map(|f| f.iter().map(|f| f.intercept).collect()),
+            own_network_restarts: outcome.own_network_restarts,
+            period_estimate_s: l.period().map(|p| p * scale),
+            phase: phase_name(l.phase()),
+            sample_rate_hz: section.sample_rate_hz,
+            noise: section.noise,
+            noise_estimate: l.noise_sd(),
+            edge_threshold: l.threshold(),
+            seed: section.seed,
+        },
+        RewiringSummary {
+            iterations: l.iterations(),
+            bound: n - 1,
+            edges_found,
+            residual_margin,
+            converged: wiring_right && matches!(l.phase(), Phase::Tuning | Phase::Converged),
+        },
+        TimingSummary {
+            kappa: l.kappa(),
+            measured_decay_rate,
+            max_gamma_error,
+            periods_to_1e_3: metrics::settled_from(times, &rec.gamma, |g| err(g) < 1e-3)
+                .map(|t| t / period_s),
+            periods_to_gamma_in_unit_interval: metrics::settled_from(times, &rec.gamma, |g| {
+                g.iter().all(|v| *v > 0.0 && *v < 1.0)
+            })
+            .map(|t| t / period_s),
+            periods_to_lock: lock.map(|t| t / period_s),
+            phase_lag_s,
+        },
+    )
+}
