@@ -183,7 +183,7 @@ fn flag_err(flag: &'static str) -> impl Fn(wlc::WlcError) -> MimicError {
 }
 
 fn check_epsilon(epsilon: f64) -> Result<()> {
-    if epsilon > 0.0 && epsilon < 0.5 {
+    if wlc::network::epsilon_ok(epsilon) {
         Ok(())
     } else {
         Err(MimicError::Flag {

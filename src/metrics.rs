@@ -75,6 +75,19 @@ pub fn order_from(sigma: &[usize], first: usize) -> Vec<usize> {
     order
 }
 
+/// max_j |γ_j − α_j|: how far learned couplings are from the teacher's.
+///
+/// ```
+/// assert_eq!(mimic::metrics::max_abs_error(&[0.25, 0.75], &[0.5, 0.5]), 0.25);
+/// ```
+pub fn max_abs_error(gamma: &[f64], alpha: &[f64]) -> f64 {
+    gamma
+        .iter()
+        .zip(alpha)
+        .map(|(g, a)| (g - a).abs())
+        .fold(0.0, f64::max)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -109,17 +122,4 @@ mod tests {
         ];
         assert_eq!(lock_time(&teacher, &learner, 0.5), Some(22.0));
     }
-}
-
-/// max_j |γ_j − α_j|: how far learned couplings are from the teacher's.
-///
-/// ```
-/// assert_eq!(mimic::metrics::max_abs_error(&[0.25, 0.75], &[0.5, 0.5]), 0.25);
-/// ```
-pub fn max_abs_error(gamma: &[f64], alpha: &[f64]) -> f64 {
-    gamma
-        .iter()
-        .zip(alpha)
-        .map(|(g, a)| (g - a).abs())
-        .fold(0.0, f64::max)
 }

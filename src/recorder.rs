@@ -136,3 +136,88 @@ impl Observer for Progress {
         self.bar.finish_and_clear();
     }
 }
+
+/// Which series a [`SeriesCsv`] writes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Series {
+    /// `t, x1..xn`: the teacher's activity (`activity.csv`).
+    Teacher,
+    /// `t, x1..xn`: the learner's own activity (`learner_activity.csv`).
+    Learner,
+    /// `t, gamma1..gamman, max_abs_error` against these α (`gamma.csv`).
+    Gamma(Vec<f64>),
+}
+
+/// Streams one series to its CSV file as the run goes, every `thin`-th sample.
+#[derive(Debug)]
+pub struct SeriesCsv {
+    writer: engine::CsvWriter,
+    thin: usize,
+    series: Series,
+    row: Vec<f64>,
+}
+
+impl SeriesCsv {
+    /// Start the file of `series` (n neurons) in `dir`.
+    ///
+    /// # Errors
+    /// The file cannot be created.
+    pub fn create(
+        dir: &engine::OutputDir,
+        series: Series,
+        n: usize,
+        thin: usize,
+    ) -> Result<Self, engine::WriteError> {
+        let mut header = vec!["t".to_string()];
+        let name = match &series {
+            Series::Teacher | Series::Learner => {
+                header.extend((1..=n).map(|j| format!("x{j}")));
+                if series == Series::Teacher {
+                    "activity.csv"
+                } else {
+                    "learner_activity.csv"
+                }
+            }
+            Series::Gamma(_) => {
+                header.extend((1..=n).map(|j| format!("gamma{j}")));
+                header.push("max_abs_error".into());
+                "gamma.csv"
+            }
+        };
+        Ok(Self {
+            writer: engine::CsvWriter::create(dir, name, &header)?,
+            thin: thin.max(1),
+            series,
+            row: Vec::with_capacity(n + 2),
+        })
+    }
+
+    /// Rename the finished file into place.
+    ///
+    /// # Errors
+    /// A write that failed during the run, or the rename.
+    pub fn finish(self, dir: &mut engine::OutputDir) -> Result<(), engine::WriteError> {
+        self.writer.finish(dir)
+    }
+}
+
+impl Observer for SeriesCsv {
+    fn sample(&mut self, s: &Sample<'_>) {
+        if s.index % self.thin != 0 {
+            return;
+        }
+        self.row.clear();
+        self.row.push(s.t_s);
+        match (&self.series, s.y, s.learner) {
+            (Series::Teacher, _, _) => self.row.extend_from_slice(s.x),
+            (Series::Learner, Some(y), _) => self.row.extend_from_slice(y),
+            (Series::Gamma(alpha), _, Some(l)) => {
+                self.row.extend_from_slice(l.gamma());
+                self.row
+                    .push(crate::metrics::max_abs_error(l.gamma(), alpha));
+            }
+            _ => return,
+        }
+        self.writer.row(&self.row);
+    }
+}

@@ -5,14 +5,14 @@
 use crate::config::{Config, LearnerSection, Prepared};
 use crate::error::Result;
 use crate::figures;
-use crate::recorder::{Progress, Recorder, Recording};
+use crate::recorder::{Progress, Recorder, Series, SeriesCsv};
 use crate::summary::{
     ConfigEcho, NetworkSummary, RecordingSummary, Summary, TeacherSummary, TimingSummary,
     learned_sections,
 };
 use crate::teacher::Teacher;
 use engine::plugin::{Listening, RunFacts, StageSetup};
-use engine::{Clock, Observation, Observer, Outcome, OutputDir, Role, Run, TeacherSource, csv};
+use engine::{Clock, Observation, Observer, Outcome, OutputDir, Role, Run, TeacherSource};
 use learning::{Learner, LearnerConfig};
 use std::path::{Path, PathBuf};
 
@@ -104,11 +104,25 @@ pub fn run_observed(
         })
     });
     let gamma0 = section.map_or_else(Vec::new, |s| s.gamma0(n));
+    let mut dir = OutputDir::create(out)?;
     let mut recorder = Recorder::new(thin, gamma0.clone());
     let mut progress = Progress::new(seconds, options.progress && section.is_some());
+    let alpha = teacher.network.couplings().to_vec();
+    let mut activity = SeriesCsv::create(&dir, Series::Teacher, n, thin)?;
+    let mut learner_csvs = match section {
+        Some(_) => Some((
+            SeriesCsv::create(&dir, Series::Gamma(alpha), n, thin)?,
+            SeriesCsv::create(&dir, Series::Learner, n, thin)?,
+        )),
+        None => None,
+    };
     let mut engine_run = Run::new(source, Clock::rate(rate, scale))
         .observer(&mut recorder)
-        .observer(&mut progress);
+        .observer(&mut progress)
+        .observer(&mut activity);
+    if let Some((gamma, own)) = learner_csvs.as_mut() {
+        engine_run = engine_run.observer(gamma).observer(own);
+    }
     for o in extra.iter_mut() {
         engine_run = engine_run.observer(&mut **o);
     }
@@ -136,13 +150,16 @@ pub fn run_observed(
         recorder: &recorder,
         outcome: &outcome,
     };
-    let mut dir = OutputDir::create(out)?;
     let mut summary = outputs.summary();
     if let (Some(s), Some(l)) = (section, &outcome.learner) {
         let first = prepared.teacher.order[0] - 1;
         let (ls, rs, ts) =
             learned_sections(cfg.epsilon, &teacher, s, &recorder, &outcome, l, first);
-        outputs.write_learner_files(&mut dir, l, &ts)?;
+        if let Some((gamma, own)) = learner_csvs {
+            gamma.finish(&mut dir)?;
+            own.finish(&mut dir)?;
+        }
+        outputs.write_learner_figures(&mut dir, l, &ts)?;
         (summary.learner, summary.rewiring, summary.timing) = (Some(ls), Some(rs), Some(ts));
     }
     if let Some(st) = stage {
@@ -165,10 +182,7 @@ pub fn run_observed(
             summary.backend_report = section.report;
         }
     }
-    dir.write(
-        "activity.csv",
-        activity_csv(&recorder.teacher, n).as_bytes(),
-    )?;
+    activity.finish(&mut dir)?;
     let title = format!("teacher activity: order {:?}", prepared.teacher.order);
     dir.write(
         "activity.svg",
@@ -261,8 +275,8 @@ impl Outputs<'_> {
         }
     }
 
-    /// `gamma.csv`, `learner_activity.csv`, `learning.svg`, `graph.svg`.
-    fn write_learner_files(
+    /// `learning.svg`, `graph.svg`.
+    fn write_learner_figures(
         &self,
         dir: &mut OutputDir,
         learner: &Learner,
@@ -270,21 +284,7 @@ impl Outputs<'_> {
     ) -> Result<()> {
         let (teacher, rec) = (self.teacher, self.recorder);
         let n = teacher.network.len();
-        let mut header = vec!["t".to_string()];
-        header.extend((1..=n).map(|j| format!("gamma{j}")));
-        header.push("max_abs_error".into());
         let alpha = teacher.network.couplings();
-        let rows = rec.teacher.trace.t.iter().zip(&rec.gamma).map(|(&t, g)| {
-            let mut row = vec![t];
-            row.extend_from_slice(g);
-            row.push(crate::metrics::max_abs_error(g, alpha));
-            row
-        });
-        dir.write("gamma.csv", csv(&header, rows).as_bytes())?;
-        dir.write(
-            "learner_activity.csv",
-            activity_csv(&rec.learner, n).as_bytes(),
-        )?;
         let kappa_per_s = timing.kappa.map(|k| k / teacher.time_scale_s);
         let svg = figures::learning_svg(
             &rec.teacher.trace.t,
@@ -301,17 +301,4 @@ impl Outputs<'_> {
         )?;
         Ok(())
     }
-}
-
-fn activity_csv(rec: &Recording, n: usize) -> String {
-    let mut header = vec!["t".to_string()];
-    header.extend((1..=n).map(|j| format!("x{j}")));
-    csv(
-        &header,
-        rec.trace.t.iter().zip(&rec.trace.x).map(|(&t, x)| {
-            let mut row = vec![t];
-            row.extend_from_slice(x);
-            row
-        }),
-    )
 }

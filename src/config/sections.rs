@@ -67,7 +67,7 @@ pub(super) fn network(src: &Source<'_>, raw: Option<&RawNetwork>) -> Result<(f64
         "network.epsilon",
         &net.epsilon,
         DEFAULT_EPSILON,
-        |v| v > 0.0 && v < 0.5,
+        wlc::network::epsilon_ok,
         "0 < epsilon < 0.5 (the paper's 0 < ε ≪ 1; 1e-6 to 1e-2 in practice)",
     )?;
     let scale = match &net.time_scale_s {

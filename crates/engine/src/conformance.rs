@@ -6,7 +6,7 @@
 //!    a zero time step — without panicking.
 //! 3. After `reset()`, the same inputs reproduce the behaviour bit for bit.
 //! 4. Two backends made with the same seed behave identically; the backend is driven by a
-//!    WLC teacher through the [`Run`](crate::Run) engine, at its own rate, for several periods.
+//!    WLC teacher through the [`Run`] engine, at its own rate, for several periods.
 //!
 //! ```
 //! use wlc::WinnerLog;

@@ -6,7 +6,7 @@
 //! ([`OwnNetwork`]) follows the learner's wiring and couplings; motif backends
 //! ([`wlc::DynMotifs`]) are driven at their own rates by the teacher's or the learner's
 //! activity; [`Observer`]s are told about every sample, every learning interval and the end,
-//! and the run ends with a [`StopReason`]. [`watch`] is the same loop with a stop condition:
+//! and the run ends with a [`StopReason`]. [`watch()`] is the same loop with a stop condition:
 //! watch a teacher until it is learned.
 //!
 //! ```
@@ -42,7 +42,7 @@ pub use clock::Clock;
 pub use error::{EngineError, Result};
 pub use observation::{Observation, normal};
 pub use observer::{Observer, Outcome, Sample, StopReason};
-pub use output::{OutputDir, WriteError, csv};
+pub use output::{CsvWriter, OutputDir, WriteError, csv};
 pub use own_network::OwnNetwork;
 pub use run::{Role, Run, StopWhen, perform};
 pub use teacher::{NetworkTeacher, RecordedActivity, TeacherSource};

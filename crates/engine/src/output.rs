@@ -91,3 +91,110 @@ pub fn csv(header: &[String], rows: impl Iterator<Item = Vec<f64>>) -> String {
     }
     out
 }
+
+/// A CSV file written row by row as a run goes (constant memory), into a temporary file that
+/// [`CsvWriter::finish`] renames into place: a reader never sees half a file, and a run that
+/// fails leaves no temporary file behind (it is removed on drop).
+///
+/// ```
+/// let dir = std::env::temp_dir().join("engine-doc-csv-writer");
+/// let mut out = engine::OutputDir::create(&dir).unwrap();
+/// let mut w = engine::CsvWriter::create(&out, "x.csv", &["t".into(), "x".into()]).unwrap();
+/// w.row(&[0.0, 0.25]);
+/// w.row(&[0.5, 1e-3]);
+/// w.finish(&mut out).unwrap();
+/// assert_eq!(std::fs::read_to_string(dir.join("x.csv")).unwrap(), "t,x\n0,0.25\n0.5,0.001\n");
+/// ```
+#[derive(Debug)]
+pub struct CsvWriter {
+    name: String,
+    path: PathBuf,
+    tmp: PathBuf,
+    file: Option<std::io::BufWriter<std::fs::File>>,
+    error: Option<std::io::Error>,
+    line: String,
+}
+
+impl CsvWriter {
+    /// Start `name` in `dir` with its header row.
+    ///
+    /// # Errors
+    /// [`WriteError`] when the file cannot be created.
+    pub fn create(dir: &OutputDir, name: &str, header: &[String]) -> Result<Self> {
+        let path = dir.root.join(name);
+        let tmp = dir.root.join(format!(".{name}.tmp"));
+        let file = std::fs::File::create(&tmp).map_err(|source| WriteError {
+            path: path.clone(),
+            source,
+        })?;
+        let mut w = Self {
+            name: name.to_string(),
+            path,
+            tmp,
+            file: Some(std::io::BufWriter::new(file)),
+            error: None,
+            line: String::new(),
+        };
+        w.write_line(&header.join(","));
+        Ok(w)
+    }
+
+    fn write_line(&mut self, text: &str) {
+        if self.error.is_some() {
+            return;
+        }
+        if let Some(f) = self.file.as_mut()
+            && let Err(e) = f
+                .write_all(text.as_bytes())
+                .and_then(|()| f.write_all(b"\n"))
+        {
+            self.error = Some(e);
+        }
+    }
+
+    /// One row, numbers in their shortest round-trip form (as [`csv`] writes them). A write
+    /// error is kept and reported by [`CsvWriter::finish`].
+    pub fn row(&mut self, values: &[f64]) {
+        use std::fmt::Write as _;
+        let mut line = std::mem::take(&mut self.line);
+        line.clear();
+        for (k, v) in values.iter().enumerate() {
+            if k > 0 {
+                line.push(',');
+            }
+            let _ = write!(line, "{v}");
+        }
+        self.write_line(&line);
+        self.line = line;
+    }
+
+    /// Flush, sync and rename into place; the file is then listed by [`OutputDir::written`].
+    ///
+    /// # Errors
+    /// The first write error, or a failed flush or rename.
+    pub fn finish(mut self, dir: &mut OutputDir) -> Result<()> {
+        let fail = |source| WriteError {
+            path: self.path.clone(),
+            source,
+        };
+        if let Some(e) = self.error.take() {
+            return Err(fail(e));
+        }
+        if let Some(f) = self.file.take() {
+            let file = f.into_inner().map_err(|e| fail(e.into_error()))?;
+            file.sync_all().map_err(fail)?;
+        }
+        std::fs::rename(&self.tmp, &self.path).map_err(fail)?;
+        dir.written.push(std::mem::take(&mut self.name));
+        Ok(())
+    }
+}
+
+impl Drop for CsvWriter {
+    fn drop(&mut self) {
+        if self.file.is_some() || self.error.is_some() {
+            self.file = None;
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}

@@ -428,8 +428,22 @@ fn jacobian_of(rho: &Mat<f64>, x: &[f64]) -> Mat<f64> {
     })
 }
 
-fn check_epsilon(epsilon: f64) -> Result<()> {
-    if epsilon > 0.0 && epsilon < 0.5 {
+/// Whether ε is one a network takes: 0 < ε < 0.5 (the paper's 0 < ε ≪ 1). The one place
+/// this rule is written; configs and flags ask here.
+///
+/// ```
+/// assert!(wlc::network::epsilon_ok(1e-4) && !wlc::network::epsilon_ok(0.5) && !wlc::network::epsilon_ok(f64::NAN));
+/// ```
+pub fn epsilon_ok(epsilon: f64) -> bool {
+    epsilon > 0.0 && epsilon < 0.5
+}
+
+/// [`epsilon_ok`] as a result.
+///
+/// # Errors
+/// [`WlcError::ParameterOutOfRange`] naming ε and the allowed range.
+pub fn check_epsilon(epsilon: f64) -> Result<()> {
+    if epsilon_ok(epsilon) {
         Ok(())
     } else {
         Err(WlcError::ParameterOutOfRange {
