@@ -622,11 +622,25 @@ fn report_render_and_seed() {
     assert!(stderr(&o).contains("--seed: the config has no [learner]"));
 }
 
-/// The binary of `examples/custom_backend.rs`, built by `cargo test` beside the test binaries.
+/// The binary of `examples/custom_backend.rs`: `cargo test` builds examples beside the test
+/// binaries; a run of this test file alone builds it here.
 fn custom_backend() -> Command {
     let exe = std::env::current_exe().unwrap();
-    let dir = exe.parent().unwrap().parent().unwrap().join("examples");
-    let mut cmd = Command::new(dir.join(format!("custom_backend{}", std::env::consts::EXE_SUFFIX)));
+    let profile_dir = exe.parent().unwrap().parent().unwrap();
+    let bin = profile_dir
+        .join("examples")
+        .join(format!("custom_backend{}", std::env::consts::EXE_SUFFIX));
+    if !bin.exists() {
+        let mut build = Command::new(env!("CARGO"));
+        build
+            .args(["build", "--example", "custom_backend"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"));
+        if profile_dir.ends_with("release") {
+            build.arg("--release");
+        }
+        assert!(build.status().unwrap().success(), "building the example");
+    }
+    let mut cmd = Command::new(bin);
     cmd.current_dir(env!("CARGO_MANIFEST_DIR"));
     cmd
 }

@@ -5,13 +5,15 @@
 //! |---|---|---|
 //! | `selection` | `"argmax"` | `"argmax"` (paper eq. 24) or `"blend"` |
 //! | `arena_m` | `[8.0, 3.5]` | two lengths > 0 m |
-//! | `start` | the arena's centre, heading 0 | x m, y m, heading rad |
+//! | `start` | the arena's centre, heading 0 | x m, y m, heading rad (the teacher's) |
+//! | `learner_start` | `start` turned half a turn about the arena's centre | x m, y m, heading rad |
+//! | `walls` | true when `arena_m` is given | a robot stops at the arena's walls ([`crate::Walls`]) |
 //! | `control_rate_hz` | 50 | 0 < rate ≤ 10000 Hz |
 //! | `wheel_noise_mps` | 0 | 0 ≤ noise < 1 m/s |
 //! | `camera_rate_hz` | 10 | 0 < rate ≤ 1000 Hz |
 //! | `camera_noise_m` | 0 | 0 ≤ noise < 1 m |
-//! | `smoothing_s` | 0.3 | 0 < half-window ≤ 60 s |
-//! | `platform.*` | the Pioneer 3DX's | lengths, speeds, rates > 0 |
+//! | `smoothing_s` | derived ([`derived_smoothing_s`]) | 0 < half-window ≤ 60 s |
+//! | `platform.*` | the Pioneer 3DX's | lengths, speeds, rates > 0; `body_radius_m` ≥ 0 |
 //! | `[[backend.motifs]]` | — | one per motif: `kind` straight/left/right/spin, `speed_mps`, `radius_m`, `turn_rate_deg_s` |
 
 use crate::pioneer::{MotifKind, Platform, WheelCommand};
@@ -34,8 +36,12 @@ pub struct RobotConfig {
     pub selection: Selection,
     /// Arena width and height, m.
     pub arena_m: [f64; 2],
-    /// Start pose (x m, y m, heading rad).
+    /// The teacher's start pose (x m, y m, heading rad).
     pub start: [f64; 3],
+    /// The learner's start pose.
+    pub learner_start: [f64; 3],
+    /// The arena's walls, when robots are kept inside it.
+    pub walls: Option<crate::Walls>,
     /// Rate at which the activity drives the wheels, Hz.
     pub control_rate_hz: f64,
     /// Standard deviation of wheel-speed noise, m/s.
@@ -46,6 +52,29 @@ pub struct RobotConfig {
     pub camera_noise_m: f64,
     /// Half-width of the Savitzky–Golay smoothing window, s.
     pub smoothing_s: f64,
+    /// Whether `smoothing_s` was configured or derived from the camera.
+    pub smoothing_derived: bool,
+}
+
+/// The Savitzky–Golay half-window for a camera of position noise `noise_m` and `rate_hz`: the
+/// window at which the noise in the estimated curvature is what a 2 s window leaves of 1 cm
+/// noise at 10 Hz (a noise floor of D ≈ 0.5 1/m on the flower; README, "The robot"), never
+/// below three camera periods.
+///
+/// A cubic fit's second derivative over a half-window of m samples h apart has noise
+/// σ / (h² m^{5/2}) = σ h^{1/2} / T^{5/2} (T = m h): keeping it fixed gives
+/// T ∝ σ^{2/5} h^{1/5}.
+///
+/// ```
+/// use motifs_robot::config::derived_smoothing_s;
+/// assert!((derived_smoothing_s(0.01, 10.0) - 2.0).abs() < 1e-12);
+/// assert!((derived_smoothing_s(0.0, 10.0) - 0.3).abs() < 1e-12); // three camera periods
+/// assert!(derived_smoothing_s(0.02, 10.0) > 2.0);
+/// ```
+pub fn derived_smoothing_s(noise_m: f64, rate_hz: f64) -> f64 {
+    let h = 1.0 / rate_hz;
+    let t = 2.0 * (noise_m / 0.01).powf(0.4) * (h / 0.1).powf(0.2);
+    t.max(3.0 * h).min(60.0)
 }
 
 #[derive(Debug, Deserialize)]
@@ -56,6 +85,8 @@ struct RawRobot {
     selection: Option<Spanned<String>>,
     arena_m: Option<Spanned<Vec<Spanned<f64>>>>,
     start: Option<Spanned<Vec<Spanned<f64>>>>,
+    learner_start: Option<Spanned<Vec<Spanned<f64>>>>,
+    walls: Option<Spanned<bool>>,
     control_rate_hz: Option<Spanned<f64>>,
     wheel_noise_mps: Option<Spanned<f64>>,
     camera_rate_hz: Option<Spanned<f64>>,
@@ -72,6 +103,7 @@ struct RawPlatform {
     wheel_separation_m: Option<Spanned<f64>>,
     max_speed_mps: Option<Spanned<f64>>,
     max_turn_rate_deg_s: Option<Spanned<f64>>,
+    body_radius_m: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -83,11 +115,17 @@ struct RawMotif {
     turn_rate_deg_s: Option<Spanned<f64>>,
 }
 
+/// The robot's body radius unless `platform.body_radius_m` says otherwise: half the diagonal of
+/// the Pioneer 3DX's 455 × 381 mm footprint, rounded down.
+pub const DEFAULT_BODY_RADIUS_M: f64 = 0.25;
+
 const KEYS: &[&str] = &[
     "kind",
     "selection",
     "arena_m",
     "start",
+    "learner_start",
+    "walls",
     "control_rate_hz",
     "wheel_noise_mps",
     "camera_rate_hz",
@@ -101,6 +139,7 @@ const PLATFORM_KEYS: &[&str] = &[
     "wheel_separation_m",
     "max_speed_mps",
     "max_turn_rate_deg_s",
+    "body_radius_m",
 ];
 const MOTIF_KEYS: &[&str] = &["kind", "speed_mps", "radius_m", "turn_rate_deg_s"];
 
@@ -171,7 +210,78 @@ impl RobotConfig {
             &b.start,
             vec![arena[0] / 2.0, arena[1] / 2.0, 0.0],
         )?;
+        let finite = |key: &str, v: &Option<Spanned<Vec<Spanned<f64>>>>, p: &[f64]| {
+            if p.iter().all(|v| v.is_finite()) {
+                Ok(())
+            } else {
+                src.error(
+                    v.as_ref().map_or(raw.span(), |a| a.span()),
+                    key,
+                    format!("{p:?}: allowed finite numbers (x m, y m, heading rad)"),
+                )
+            }
+        };
+        finite("backend.start", &b.start, &start)?;
+        let (w, h) = (arena[0], arena[1]);
+        let learner_start = fixed_list(
+            table,
+            "backend.learner_start",
+            &b.learner_start,
+            vec![w - start[0], h - start[1], start[2] + std::f64::consts::PI],
+        )?;
+        finite("backend.learner_start", &b.learner_start, &learner_start)?;
+        let body_radius = src.scalar(
+            "backend.platform.body_radius_m",
+            &b.platform.as_ref().and_then(|p| p.body_radius_m.clone()),
+            DEFAULT_BODY_RADIUS_M,
+            |v| (0.0..10.0).contains(&v),
+            "0 ≤ radius < 10 m",
+        )?;
+        let walls_on = b
+            .walls
+            .as_ref()
+            .map_or(b.arena_m.is_some(), |w| *w.get_ref());
+        let walls = walls_on.then_some(crate::Walls {
+            width: w,
+            height: h,
+            body_radius,
+        });
+        if let Some(walls) = &walls {
+            for (key, pose, v) in [
+                ("backend.start", &start, &b.start),
+                ("backend.learner_start", &learner_start, &b.learner_start),
+            ] {
+                let inside = |c: f64, len: f64| c >= body_radius && c <= len - body_radius;
+                if !(inside(pose[0], walls.width) && inside(pose[1], walls.height)) {
+                    return src.error(
+                        v.as_ref().map_or(raw.span(), |a| a.span()),
+                        key,
+                        format!(
+                            "({}, {}) is outside the walls: allowed {body_radius} ≤ x ≤ {} and {body_radius} ≤ y ≤ {} (the arena less the body radius)",
+                            pose[0],
+                            pose[1],
+                            w - body_radius,
+                            h - body_radius
+                        ),
+                    );
+                }
+            }
+        }
         let nonneg = |v: f64| (0.0..1.0).contains(&v);
+        let camera_rate_hz = src.scalar(
+            "backend.camera_rate_hz",
+            &b.camera_rate_hz,
+            10.0,
+            |v| v > 0.0 && v <= 1e3,
+            "0 < rate ≤ 1000 Hz",
+        )?;
+        let camera_noise_m = src.scalar(
+            "backend.camera_noise_m",
+            &b.camera_noise_m,
+            0.0,
+            nonneg,
+            "0 ≤ noise < 1 m",
+        )?;
         Ok(Self {
             platform,
             motifs,
@@ -179,6 +289,8 @@ impl RobotConfig {
             selection,
             arena_m: [arena[0], arena[1]],
             start: [start[0], start[1], start[2]],
+            learner_start: [learner_start[0], learner_start[1], learner_start[2]],
+            walls,
             control_rate_hz: src.scalar(
                 "backend.control_rate_hz",
                 &b.control_rate_hz,
@@ -193,27 +305,16 @@ impl RobotConfig {
                 nonneg,
                 "0 ≤ noise < 1 m/s",
             )?,
-            camera_rate_hz: src.scalar(
-                "backend.camera_rate_hz",
-                &b.camera_rate_hz,
-                10.0,
-                |v| v > 0.0 && v <= 1e3,
-                "0 < rate ≤ 1000 Hz",
-            )?,
-            camera_noise_m: src.scalar(
-                "backend.camera_noise_m",
-                &b.camera_noise_m,
-                0.0,
-                nonneg,
-                "0 ≤ noise < 1 m",
-            )?,
+            camera_rate_hz,
+            camera_noise_m,
             smoothing_s: src.scalar(
                 "backend.smoothing_s",
                 &b.smoothing_s,
-                0.3,
+                derived_smoothing_s(camera_noise_m, camera_rate_hz),
                 |v| v > 0.0 && v <= 60.0,
                 "0 < half-window ≤ 60 s",
             )?,
+            smoothing_derived: b.smoothing_s.is_none(),
         })
     }
 }

@@ -23,10 +23,11 @@ pub mod config;
 pub mod curvature;
 pub mod pioneer;
 pub mod robot;
+pub mod rosbag;
 pub mod stage;
 pub mod units;
 
 pub use config::RobotConfig;
 pub use pioneer::{CommandError, MotifKind, Platform, Pose, WheelCommand};
-pub use robot::{PathSample, Robot, Selection};
+pub use robot::{PathSample, Robot, Selection, Walls};
 pub use stage::{MetricSummary, RobotPlugin, RobotStage};

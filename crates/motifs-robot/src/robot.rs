@@ -23,6 +23,33 @@ pub struct PathSample {
     pub pose: Pose,
     /// The motif running from `t` on (0-based).
     pub motif: usize,
+    /// The command sent from `t` on (after selection, before wheel noise): what a controller
+    /// publishes on `cmd_vel`.
+    pub command: WheelCommand,
+}
+
+/// The walls of a rectangular arena `[0, width] × [0, height]` (m) and the robot's body radius:
+/// the robot's centre stays at least `body_radius` from every wall. A command that would carry
+/// it further is blocked in its outward component, as a bumper would stop it; it slides along
+/// the wall and turns freely.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Walls {
+    /// Arena width, m.
+    pub width: f64,
+    /// Arena height, m.
+    pub height: f64,
+    /// The robot's body radius, m.
+    pub body_radius: f64,
+}
+
+impl Walls {
+    /// The position the wall lets the centre reach, and whether it blocked anything.
+    fn confine(&self, x: f64, y: f64) -> (f64, f64, bool) {
+        let r = self.body_radius;
+        let cx = x.clamp(r, (self.width - r).max(r));
+        let cy = y.clamp(r, (self.height - r).max(r));
+        (cx, cy, cx != x || cy != y)
+    }
 }
 
 /// A differential-drive robot driven by a network's activity.
@@ -55,6 +82,9 @@ pub struct Robot {
     wheel_noise: f64,
     rng: u64,
     rng_start: u64,
+    walls: Option<Walls>,
+    touching: bool,
+    contacts: usize,
 }
 
 impl Robot {
@@ -77,7 +107,34 @@ impl Robot {
             wheel_noise: 0.0,
             rng: 0x2545_F491_4F6C_DD1D,
             rng_start: 0x2545_F491_4F6C_DD1D,
+            walls: None,
+            touching: false,
+            contacts: 0,
         }
+    }
+
+    /// Keep the robot inside `walls` (see [`Walls`]).
+    ///
+    /// ```
+    /// use motifs_robot::{MotifKind, Platform, Robot, Selection, Walls, WheelCommand};
+    /// use wlc::Motifs;
+    /// let p = Platform::default();
+    /// let ahead = vec![WheelCommand::new(MotifKind::Straight, 0.5, None, &p).unwrap()];
+    /// let mut robot = Robot::new(p, ahead, Selection::Argmax, 10.0)
+    ///     .with_walls(Walls { width: 2.0, height: 2.0, body_radius: 0.2 });
+    /// for _ in 0..100 { robot.advance(&[1.0], 0.1); } // 5 m straight at a wall 1.8 m away
+    /// let end = robot.behaviour().last().unwrap().pose;
+    /// assert_eq!(end.x.value(), 1.8);
+    /// assert_eq!(robot.wall_contacts(), 1);
+    /// ```
+    pub fn with_walls(mut self, walls: Walls) -> Self {
+        self.walls = Some(walls);
+        self
+    }
+
+    /// How many times the robot ran into a wall (each contact counted once, however long).
+    pub fn wall_contacts(&self) -> usize {
+        self.contacts
     }
 
     /// Start from `pose` instead of the origin.
@@ -108,7 +165,21 @@ impl Robot {
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
 
-    fn command(&self, x: &[f64]) -> (WheelCommand, usize) {
+    /// The command the activity `x` selects (before wheel noise), and the motif of the most
+    /// active neuron.
+    ///
+    /// ```
+    /// use motifs_robot::{MotifKind, Platform, Robot, Selection, WheelCommand};
+    /// let p = Platform::default();
+    /// let table = vec![
+    ///     WheelCommand::new(MotifKind::Straight, 0.1, None, &p).unwrap(),
+    ///     WheelCommand::new(MotifKind::Spin, 1.0, None, &p).unwrap(),
+    /// ];
+    /// let robot = Robot::new(p, table, Selection::Argmax, 50.0);
+    /// let (cmd, motif) = robot.command_for(&[0.1, 0.9]);
+    /// assert_eq!((cmd.speed.value(), cmd.turn_rate.value(), motif), (0.0, 1.0, 1));
+    /// ```
+    pub fn command_for(&self, x: &[f64]) -> (WheelCommand, usize) {
         let on = wlc::argmax(x);
         match self.selection {
             Selection::Argmax => (self.table[on], on),
@@ -143,7 +214,8 @@ impl Motifs for Robot {
     }
 
     fn advance(&mut self, x: &[f64], dt: f64) {
-        let (mut cmd, motif) = self.command(x);
+        let (commanded, motif) = self.command_for(x);
+        let mut cmd = commanded;
         if self.wheel_noise > 0.0 {
             let (l, r) = cmd.wheel_speeds(&self.platform);
             let (nl, nr) = (
@@ -162,17 +234,29 @@ impl Motifs for Robot {
                 t: 0.0,
                 pose,
                 motif,
+                command: commanded,
             });
         }
         self.t += dt;
-        let next = pose.advance(&cmd, Seconds(dt));
+        let mut next = pose.advance(&cmd, Seconds(dt));
+        if let Some(walls) = &self.walls {
+            let (x, y, blocked) = walls.confine(next.x.value(), next.y.value());
+            next.x = crate::units::Meters(x);
+            next.y = crate::units::Meters(y);
+            if blocked && !self.touching {
+                self.contacts += 1;
+            }
+            self.touching = blocked;
+        }
         if let Some(last) = self.path.last_mut() {
             last.motif = motif;
+            last.command = commanded;
         }
         self.path.push(PathSample {
             t: self.t,
             pose: next,
             motif,
+            command: commanded,
         });
     }
 
@@ -189,5 +273,7 @@ impl Motifs for Robot {
         self.path.clear();
         self.t = 0.0;
         self.rng = self.rng_start;
+        self.touching = false;
+        self.contacts = 0;
     }
 }

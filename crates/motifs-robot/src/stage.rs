@@ -58,25 +58,31 @@ impl RobotStage {
     /// Robots for `cfg` at its control rate; wheel noise seeded from the run's seed (the
     /// teacher's with the seed, the learner's with seed + 1).
     pub fn new(cfg: &RobotConfig, setup: &StageSetup) -> Self {
-        let start = Pose {
-            x: Meters(cfg.start[0]),
-            y: Meters(cfg.start[1]),
-            heading: Radians(cfg.start[2]),
+        let pose = |p: [f64; 3]| Pose {
+            x: Meters(p[0]),
+            y: Meters(p[1]),
+            heading: Radians(p[2]),
         };
-        let make = |s: u64| {
-            Robot::new(
+        let make = |s: u64, start: [f64; 3]| {
+            let robot = Robot::new(
                 cfg.platform,
                 cfg.motifs.clone(),
                 cfg.selection,
                 cfg.control_rate_hz,
             )
-            .with_start(start)
-            .with_wheel_noise(cfg.wheel_noise_mps, s)
+            .with_start(pose(start))
+            .with_wheel_noise(cfg.wheel_noise_mps, s);
+            match cfg.walls {
+                Some(w) => robot.with_walls(w),
+                None => robot,
+            }
         };
         Self {
             cfg: cfg.clone(),
-            teacher: make(setup.seed),
-            learner: setup.learner.then(|| make(setup.seed.wrapping_add(1))),
+            teacher: make(setup.seed, cfg.start),
+            learner: setup
+                .learner
+                .then(|| make(setup.seed.wrapping_add(1), cfg.learner_start)),
             seed: setup.seed,
         }
     }
@@ -143,6 +149,25 @@ pub struct MetricSummary {
     pub camera_noise_m: f64,
     /// Smoothing half-window, s.
     pub smoothing_s: f64,
+    /// Where the half-window came from: `configured`, or `derived from the camera: …`.
+    pub smoothing_rule: String,
+    /// Whether the arena's walls kept the robots in.
+    pub walls: bool,
+    /// Wall contacts per robot (each contact counted once, however long).
+    pub wall_contacts: WallContacts,
+    /// Bounding box of the learner's path, m: [x_min, y_min, x_max, y_max].
+    pub learner_bounding_box_m: Option<[f64; 4]>,
+    /// True when the learner's path stays inside the arena.
+    pub learner_fits_arena: Option<bool>,
+}
+
+/// Wall contacts of the two robots.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct WallContacts {
+    /// The teacher's robot.
+    pub teacher: usize,
+    /// The learner's robot (`null` without a learner).
+    pub learner: Option<usize>,
 }
 
 /// What the camera sees: the path every 1/rate s with Gaussian position noise.
@@ -291,6 +316,11 @@ fn write_robot_outputs(
     } else {
         0
     };
+    let fits = |b: [f64; 4]| {
+        b[0] >= 0.0 && b[1] >= 0.0 && b[2] <= cfg.arena_m[0] && b[3] <= cfg.arena_m[1]
+    };
+    let learner_box = with_learner.then(|| bounding_box(lp));
+    write_rosbag(dir, stage, &ot, &ol, h, &d)?;
     let metric = MetricSummary {
         final_distance: d.last().map(|p| p.1),
         distance_at_period: (1..=periods).map(|k| at(k as f64 * period_s)).collect(),
@@ -301,19 +331,62 @@ fn write_robot_outputs(
             None
         },
         teacher_bounding_box_m: bbox,
-        teacher_fits_arena: bbox[0] >= 0.0
-            && bbox[1] >= 0.0
-            && bbox[2] <= cfg.arena_m[0]
-            && bbox[3] <= cfg.arena_m[1],
+        teacher_fits_arena: fits(bbox),
         camera_rate_hz: cfg.camera_rate_hz,
         camera_noise_m: cfg.camera_noise_m,
         smoothing_s: cfg.smoothing_s,
+        smoothing_rule: if cfg.smoothing_derived {
+            format!(
+                "derived from the camera ({} m at {} Hz): 2 s × (noise / 1 cm)^0.4 × (period / 0.1 s)^0.2, at least 3 camera periods",
+                cfg.camera_noise_m, cfg.camera_rate_hz
+            )
+        } else {
+            "configured".into()
+        },
+        walls: cfg.walls.is_some(),
+        wall_contacts: WallContacts {
+            teacher: stage.teacher.wall_contacts(),
+            learner: stage.learner.as_ref().map(Robot::wall_contacts),
+        },
+        learner_bounding_box_m: learner_box,
+        learner_fits_arena: learner_box.map(fits),
     };
     dir.write(
         "paths.svg",
         paths_svg(cfg, tp, if with_learner { lp } else { &[] }, &d).as_bytes(),
     )?;
     Ok(metric)
+}
+
+/// `robot.mcap` and `metadata.yaml`: the run as a ROS 2 bag ([`crate::rosbag`]).
+fn write_rosbag(
+    dir: &mut OutputDir,
+    stage: &RobotStage,
+    teacher_view: &[(f64, f64)],
+    learner_view: &[(f64, f64)],
+    camera_dt: f64,
+    distance: &[(f64, f64)],
+) -> Result<(), WriteError> {
+    let mut tracks = vec![crate::rosbag::RobotTrack {
+        name: "teacher",
+        path: stage.teacher.behaviour(),
+        camera: teacher_view,
+        camera_dt,
+    }];
+    if let Some(l) = &stage.learner {
+        tracks.push(crate::rosbag::RobotTrack {
+            name: "learner",
+            path: l.behaviour(),
+            camera: learner_view,
+            camera_dt,
+        });
+    }
+    let (mcap, yaml) = crate::rosbag::recording(&tracks, distance).map_err(|e| WriteError {
+        path: dir.root().join("robot.mcap"),
+        source: std::io::Error::other(e),
+    })?;
+    dir.write("robot.mcap", &mcap)?;
+    dir.write("metadata.yaml", yaml.as_bytes())
 }
 
 /// Like the paper's Fig. 5: teacher and learner paths side by side in the arena, coloured by
