@@ -83,6 +83,24 @@ pub enum Command {
         /// The config file.
         config: PathBuf,
     },
+    /// Play a config's teacher (or what a run's learner learned) at wall-clock pace: one JSON
+    /// line per control tick on stdout, for a bridge to a real robot; Ctrl-C or a closed pipe
+    /// stops it (a zero-velocity line last after Ctrl-C).
+    ///
+    /// Example: mimic drive configs/robot-flower.toml --seconds 10 | head
+    Drive {
+        /// The config file (a backend with a live mode: kind = "robot").
+        config: Option<PathBuf>,
+        /// A finished run's output folder: drive what its learner learned.
+        #[arg(long)]
+        learned: Option<PathBuf>,
+        /// Ticks per second (default: the backend's control rate).
+        #[arg(long = "rate-hz", allow_hyphen_values = true)]
+        rate_hz: Option<f64>,
+        /// Stop after this many seconds (default: until Ctrl-C or a closed pipe).
+        #[arg(long, allow_hyphen_values = true)]
+        seconds: Option<f64>,
+    },
     /// Print the on-times and period of a network as JSON.
     ///
     /// Example: mimic durations --order 1,3,2 --alpha 0.2,0.6,0.8 --epsilon 1e-4
@@ -428,6 +446,20 @@ pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
             .map(|v| println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())),
         #[cfg(feature = "playback")]
         Command::Play { config } => play_command(&config),
+        Command::Drive {
+            config,
+            learned,
+            rate_hz,
+            seconds,
+        } => crate::drive::drive_command(
+            &crate::drive::DriveOptions {
+                config,
+                learned,
+                rate_hz,
+                seconds,
+            },
+            &registry,
+        ),
         Command::Sweep {
             n,
             count,

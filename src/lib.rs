@@ -25,6 +25,7 @@
 pub mod cli;
 pub mod command;
 pub mod config;
+pub mod drive;
 pub mod error;
 pub mod figures;
 pub mod metrics;

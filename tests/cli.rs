@@ -378,9 +378,19 @@ fn robot_flower_learns_the_order_and_writes_paths_and_distance() {
         "learner_path.csv",
         "distance.csv",
         "paths.svg",
+        "robot.mcap",
+        "metadata.yaml",
     ] {
         assert!(out.join(f).exists(), "{f}");
     }
+    // One arena with walls: both robots stay inside it.
+    assert_eq!(m["walls"], true);
+    assert_eq!(m["learner_fits_arena"], true);
+    assert_eq!(m["teacher_fits_arena"], true);
+    assert!(m["wall_contacts"]["learner"].as_u64().is_some());
+    assert!(m["smoothing_rule"].as_str().unwrap().starts_with("derived"));
+    let mcap = std::fs::read(out.join("robot.mcap")).unwrap();
+    assert_eq!(&mcap[..8], b"\x89MCAP0\r\n", "MCAP magic");
     let csv = std::fs::read_to_string(out.join("teacher_path.csv")).unwrap();
     assert!(csv.starts_with("t,x,y,heading,motif\n"));
     let learner = std::fs::read_to_string(out.join("learner_path.csv")).unwrap();

@@ -66,6 +66,25 @@ pub trait Backend: Debug + Send + Sync {
         let _ = file;
         None
     }
+
+    /// A live device for `mimic drive`: turns the activity into the command a real device
+    /// would be sent, tick by tick. Default: `None`, the backend has no live mode.
+    fn live(&self) -> Option<Box<dyn LiveDevice>> {
+        None
+    }
+}
+
+/// What a backend sends a real device, one tick at a time (`mimic drive`).
+pub trait LiveDevice {
+    /// Ticks per second the device wants.
+    fn rate_hz(&self) -> f64;
+
+    /// The command for activity `x`, as the JSON fields of one line (after `"t"`), e.g.
+    /// `"linear_x": 0.1, "angular_z": 0.0, "motif": 3`.
+    fn command(&mut self, x: &[f64]) -> String;
+
+    /// The command that stops the device, sent last (same fields).
+    fn stop(&self) -> String;
 }
 
 /// What a stage is set up for.

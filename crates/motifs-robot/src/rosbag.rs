@@ -45,7 +45,7 @@ impl Cdr {
     }
 
     fn align(&mut self, n: usize) {
-        while !(self.bytes.len() - 4).is_multiple_of(n) {
+        while (self.bytes.len() - 4) % n != 0 {
             self.bytes.push(0);
         }
     }
@@ -310,5 +310,40 @@ mod tests {
         assert_eq!(&m.bytes[16..22], b"arena\0");
         assert_eq!(m.bytes.len(), 4 + 24 + 8);
         assert_eq!(&m.bytes[28..36], &2.0f64.to_le_bytes());
+    }
+}
+
+#[cfg(test)]
+mod twist_tests {
+    use super::twist;
+    use crate::{MotifKind, Platform, WheelCommand};
+
+    /// REP 103: x forward, z up, so a left (counter-clockwise) turn is a positive angular.z.
+    #[test]
+    fn every_motif_kind_maps_to_linear_x_and_angular_z() {
+        let p = Platform::default();
+        let cmd = |k, v, r| WheelCommand::new(k, v, r, &p).unwrap();
+        let cases = [
+            (cmd(MotifKind::Straight, 0.1, None), (0.1, 0.0)),
+            (cmd(MotifKind::Straight, -0.2, None), (-0.2, 0.0)),
+            (cmd(MotifKind::Left, 0.1, Some(0.17)), (0.1, 0.1 / 0.17)),
+            (cmd(MotifKind::Right, 0.1, Some(0.17)), (0.1, -0.1 / 0.17)),
+            (cmd(MotifKind::Left, -0.1, Some(0.5)), (-0.1, -0.2)),
+            (
+                cmd(MotifKind::Spin, 90f64.to_radians(), None),
+                (0.0, 90f64.to_radians()),
+            ),
+            (
+                cmd(MotifKind::Spin, -45f64.to_radians(), None),
+                (0.0, -45f64.to_radians()),
+            ),
+        ];
+        for (c, (v, w)) in cases {
+            let (tv, tw) = twist(&c);
+            assert!(
+                (tv - v).abs() < 1e-15 && (tw - w).abs() < 1e-12,
+                "{c:?}: {tv}, {tw}"
+            );
+        }
     }
 }

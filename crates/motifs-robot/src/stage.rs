@@ -8,7 +8,7 @@ use crate::pioneer::Pose;
 use crate::robot::{PathSample, Robot};
 use crate::units::{Meters, Radians};
 use engine::plot::{Chart, Series, color, escape};
-use engine::plugin::{Backend, Plugin, RunFacts, Section, Stage, StageSetup};
+use engine::plugin::{Backend, LiveDevice, Plugin, RunFacts, Section, Stage, StageSetup};
 use engine::{OutputDir, WriteError, csv};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -41,6 +41,49 @@ impl Backend for RobotConfig {
     fn stage(&self, setup: &StageSetup) -> Box<dyn Stage> {
         Box::new(RobotStage::new(self, setup))
     }
+
+    fn live(&self) -> Option<Box<dyn LiveDevice>> {
+        Some(Box::new(LiveRobot {
+            robot: Robot::new(
+                self.platform,
+                self.motifs.clone(),
+                self.selection,
+                self.control_rate_hz,
+            ),
+        }))
+    }
+}
+
+/// The robot in `mimic drive`: each tick's `cmd_vel` as a Twist's two non-zero fields
+/// ([`crate::rosbag::twist`]) and the running motif, 1-based.
+struct LiveRobot {
+    robot: Robot,
+}
+
+impl LiveDevice for LiveRobot {
+    fn rate_hz(&self) -> f64 {
+        wlc::Motifs::sample_rate_hz(&self.robot)
+    }
+
+    fn command(&mut self, x: &[f64]) -> String {
+        let (cmd, motif) = self.robot.command_for(x);
+        let (v, w) = crate::rosbag::twist(&cmd);
+        format!(
+            "\"linear_x\": {}, \"angular_z\": {}, \"motif\": {}",
+            json_number(v),
+            json_number(w),
+            motif + 1
+        )
+    }
+
+    fn stop(&self) -> String {
+        "\"linear_x\": 0.0, \"angular_z\": 0.0, \"motif\": null".into()
+    }
+}
+
+/// A finite number as JSON (shortest round trip, always with a decimal point or exponent).
+fn json_number(v: f64) -> String {
+    serde_json::Number::from_f64(v).map_or_else(|| "null".into(), |n| n.to_string())
 }
 
 /// The two robots of a run: the teacher's and, with a learner, the learner's.

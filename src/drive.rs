@@ -1,0 +1,195 @@
+//! `mimic drive`: a config's teacher (or what a finished run's learner learned) played at
+//! wall-clock pace, one JSON line per control tick on standard output, for a bridge to forward
+//! to a real device (see `examples/ros2/bridge.py`).
+//!
+//! Each line is `{"t": s, …the backend's command…}`; for the robot `{"t": 0.02, "linear_x":
+//! 0.1, "angular_z": 0.0, "motif": 1}` (m/s, rad/s counter-clockwise, 1-based). Ctrl-C (or
+//! SIGTERM) ends it with a stopping line (zero velocity) and exit status 0; a closed pipe ends
+//! it quietly with exit status 0.
+
+use crate::config::{Config, TeacherConfig, TeacherInput, TeacherRhythm};
+use crate::error::{MimicError, Result};
+use crate::registry::Registry;
+use crate::teacher::Teacher;
+use engine::plugin::LiveDevice;
+use engine::{Clock, Observer, Run, Sample, TeacherSource};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// What to drive and for how long.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DriveOptions {
+    /// A config whose teacher is driven.
+    pub config: Option<PathBuf>,
+    /// A finished run's folder: drive what its learner learned.
+    pub learned: Option<PathBuf>,
+    /// Ticks per second (default: the backend's control rate).
+    pub rate_hz: Option<f64>,
+    /// Stop after this many seconds (default: run until stopped).
+    pub seconds: Option<f64>,
+}
+
+/// `mimic drive`.
+///
+/// # Errors
+/// Bad flags or config, a backend without a live mode, a learner that learned no runnable
+/// network.
+pub fn drive_command(opts: &DriveOptions, registry: &Registry) -> Result<()> {
+    let cfg = match (&opts.config, &opts.learned) {
+        (Some(path), None) => Config::load_with(path, registry)?,
+        (None, Some(dir)) => learned_config(dir, registry)?,
+        _ => {
+            return Err(MimicError::Flag {
+                flag: "drive",
+                message: "give a CONFIG or --learned DIR (one of them)".into(),
+            });
+        }
+    };
+    let Some(choice) = &cfg.backend else {
+        return Err(no_live(&cfg));
+    };
+    let Some(device) = choice.backend.live() else {
+        return Err(no_live(&cfg));
+    };
+    let rate = opts.rate_hz.unwrap_or_else(|| device.rate_hz());
+    if !(rate > 0.0 && rate <= 1000.0) {
+        return Err(MimicError::Flag {
+            flag: "--rate-hz",
+            message: format!("{rate} is out of range: allowed 0 < rate ≤ 1000 Hz"),
+        });
+    }
+    let ticks = match opts.seconds {
+        None => usize::MAX,
+        Some(s) if s > 0.0 && s <= 1e7 => ((s * rate).round() as usize).max(1),
+        Some(s) => {
+            return Err(MimicError::Flag {
+                flag: "--seconds",
+                message: format!("{s} is out of range: allowed 0 < seconds ≤ 1e7"),
+            });
+        }
+    };
+    let prepared = cfg.prepare()?;
+    let teacher = Teacher::from_config(&cfg, &prepared.teacher)?;
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    // A second handler cannot be installed in one process; the first one serves.
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
+    let mut live = Live {
+        device,
+        out: std::io::stdout().lock(),
+        start: Instant::now(),
+        stop: stop.clone(),
+        closed: false,
+        t: 0.0,
+    };
+    Run::new(
+        TeacherSource::network(teacher.network.clone(), &teacher.initial_state())?.untracked(),
+        Clock::rate(rate, teacher.time_scale_s),
+    )
+    .observer(&mut live)
+    .interrupt(stop)
+    .samples(ticks - 1)
+    .run()?;
+    live.finish();
+    Ok(())
+}
+
+fn no_live(cfg: &Config) -> MimicError {
+    MimicError::Flag {
+        flag: "drive",
+        message: format!(
+            "{}: its [backend] has no live mode (the robot has: kind = \"robot\")",
+            cfg.path.display()
+        ),
+    }
+}
+
+/// The config a run's learner learned: the run's own config (echoed in its `summary.json`)
+/// with the learned order, the learned γ as α and the run's time scale.
+fn learned_config(dir: &Path, registry: &Registry) -> Result<Config> {
+    let file = dir.join("summary.json");
+    let bad = |message: String| MimicError::Flag {
+        flag: "--learned",
+        message: format!("{}: {message}", file.display()),
+    };
+    let text = std::fs::read_to_string(&file).map_err(|e| bad(e.to_string()))?;
+    let s: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    let field = |v: &serde_json::Value, what: &str| -> Result<Vec<f64>> {
+        v.as_array()
+            .and_then(|a| a.iter().map(serde_json::Value::as_f64).collect())
+            .ok_or_else(|| bad(format!("no {what} (a run with a learner writes it)")))
+    };
+    let source = s["config"]["text"]
+        .as_str()
+        .ok_or_else(|| bad("no config.text".into()))?;
+    let path = PathBuf::from(s["config"]["path"].as_str().unwrap_or("learned.toml"));
+    let mut cfg = Config::parse_with(&path, source, registry)?;
+    let order: Vec<i64> = field(&s["learner"]["order"], "learner.order")?
+        .iter()
+        .map(|&v| v as i64)
+        .collect();
+    let gamma = field(&s["learner"]["gamma"], "learner.gamma")?;
+    let pathway = wlc::Pathway::from_order(&order)
+        .and_then(wlc::Pathway::require_hamiltonian)
+        .map_err(|e| bad(format!("the learned order {order:?}: {e}")))?;
+    let alpha = wlc::Couplings::teacher(gamma.clone()).map_err(|e| {
+        bad(format!(
+            "the learned γ {gamma:?} is no runnable network ({e}): the learner had not converged"
+        ))
+    })?;
+    cfg.teacher = TeacherInput::Given(TeacherConfig {
+        order: order.iter().map(|&j| j as usize).collect(),
+        pathway,
+        rhythm: TeacherRhythm::Alpha(alpha),
+    });
+    cfg.time_scale_s = s["network"]["time_scale_s"].as_f64().or(cfg.time_scale_s);
+    Ok(cfg)
+}
+
+/// Writes each tick's line at its wall-clock time.
+struct Live<'a> {
+    device: Box<dyn LiveDevice>,
+    out: std::io::StdoutLock<'a>,
+    start: Instant,
+    stop: Arc<AtomicBool>,
+    closed: bool,
+    t: f64,
+}
+
+impl Live<'_> {
+    /// The stopping line, unless the reader has gone.
+    fn finish(&mut self) {
+        if !self.closed {
+            let line = format!("{{\"t\": {}, {}}}\n", self.t, self.device.stop());
+            let _ = self.out.write_all(line.as_bytes());
+            let _ = self.out.flush();
+        }
+    }
+}
+
+impl Observer for Live<'_> {
+    fn sample(&mut self, s: &Sample<'_>) {
+        if self.closed {
+            return;
+        }
+        let line = format!("{{\"t\": {}, {}}}\n", s.t_s, self.device.command(s.x));
+        // Absolute deadlines: no drift however long the drive.
+        let due = self.start + Duration::from_secs_f64(s.t_s);
+        if let Some(wait) = due.checked_duration_since(Instant::now()) {
+            std::thread::sleep(wait);
+        }
+        self.t = s.t_s;
+        if self
+            .out
+            .write_all(line.as_bytes())
+            .and_then(|()| self.out.flush())
+            .is_err()
+        {
+            self.closed = true;
+            self.stop.store(true, Ordering::Relaxed);
+        }
+    }
+}
