@@ -240,9 +240,27 @@ pub fn durations_json(
 ) -> Result<serde_json::Value> {
     let order: Vec<i64> = parse_list("--order", order)?;
     let alpha: Vec<f64> = parse_list("--alpha", alpha)?;
+    durations_value(&order, &alpha, epsilon, time_scale)
+}
+
+/// [`durations_json`] of parsed values (the Python package's `mimic.durations`).
+///
+/// ```
+/// let v = mimic::cli::durations_value(&[1, 3, 2], &[0.2, 0.6, 0.8], 1e-4, 1.0).unwrap();
+/// assert_eq!(v["observed_order"], serde_json::json!([1, 3, 2]));
+/// ```
+///
+/// # Errors
+/// As [`durations_json`].
+pub fn durations_value(
+    order: &[i64],
+    alpha: &[f64],
+    epsilon: f64,
+    time_scale: f64,
+) -> Result<serde_json::Value> {
     check_epsilon(epsilon)?;
     check_scale(time_scale)?;
-    let pathway = Pathway::from_order(&order).map_err(flag_err("--order"))?;
+    let pathway = Pathway::from_order(order).map_err(flag_err("--order"))?;
     if alpha.len() != pathway.len() {
         return Err(MimicError::Flag {
             flag: "--alpha",
@@ -253,7 +271,7 @@ pub fn durations_json(
             ),
         });
     }
-    let couplings = Couplings::teacher(alpha.clone()).map_err(flag_err("--alpha"))?;
+    let couplings = Couplings::teacher(alpha.to_vec()).map_err(flag_err("--alpha"))?;
     let net = Network::new(pathway, couplings, epsilon)?;
     let d = measure_durations(&net, &MeasureOptions::default())?;
     Ok(serde_json::json!({
@@ -280,11 +298,24 @@ pub fn calibrate_json(
 ) -> Result<serde_json::Value> {
     let order: Vec<i64> = parse_list("--order", order)?;
     let durations: Vec<f64> = parse_list("--durations", durations)?;
+    calibrate_value(&order, &durations, epsilon, time_scale)
+}
+
+/// [`calibrate_json`] of parsed values (the Python package's `mimic.calibrate`).
+///
+/// # Errors
+/// As [`calibrate_json`].
+pub fn calibrate_value(
+    order: &[i64],
+    durations: &[f64],
+    epsilon: f64,
+    time_scale: Option<f64>,
+) -> Result<serde_json::Value> {
     check_epsilon(epsilon)?;
     if let Some(s) = time_scale {
         check_scale(s)?;
     }
-    let pathway = Pathway::from_order(&order).map_err(flag_err("--order"))?;
+    let pathway = Pathway::from_order(order).map_err(flag_err("--order"))?;
     if durations.len() != pathway.len() {
         return Err(MimicError::Flag {
             flag: "--durations",
@@ -310,7 +341,7 @@ pub fn calibrate_json(
     }
     let c = calibrate(
         &pathway,
-        &durations,
+        durations,
         epsilon,
         time_scale,
         &CalibrateOptions::default(),

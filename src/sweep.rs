@@ -89,11 +89,37 @@ pub fn one_teacher(n: usize, seed: u64, opts: &SweepOptions) -> Result<SweepRow>
     })
 }
 
+/// The sweep's teachers, in row order: (n, seed) with seed `seed + 1000·n + k` for the k-th
+/// teacher of size n.
+///
+/// ```
+/// let opts = mimic::sweep::SweepOptions { sizes: vec![3, 5], count: 2, seed: 7,
+///     alpha_range: (0.1, 0.9), epsilon: 1e-4, dt: 0.1, progress: false };
+/// assert_eq!(mimic::sweep::teachers(&opts), vec![(3, 3007), (3, 3008), (5, 5007), (5, 5008)]);
+/// ```
+pub fn teachers(opts: &SweepOptions) -> Vec<(usize, u64)> {
+    opts.sizes
+        .iter()
+        .flat_map(|&n| (0..opts.count as u64).map(move |k| (n, k)))
+        .map(|(n, k)| (n, opts.seed + 1000 * n as u64 + k))
+        .collect()
+}
+
 /// Run every teacher of the sweep on all cores.
 ///
 /// # Errors
 /// Bad options or a failed teacher.
 pub fn sweep(opts: &SweepOptions) -> Result<Vec<SweepRow>> {
+    check(opts)?;
+    let jobs = teachers(opts);
+    run_all(opts, jobs)
+}
+
+/// Check a sweep's options: the ranges `mimic sweep`'s flags allow.
+///
+/// # Errors
+/// An α range outside (0, 1), a size below 3, a step outside (0, 1].
+pub fn check(opts: &SweepOptions) -> Result<()> {
     let (lo, hi) = opts.alpha_range;
     if !(lo > 0.0 && hi < 1.0 && lo < hi) {
         return Err(MimicError::Flag {
@@ -116,12 +142,10 @@ pub fn sweep(opts: &SweepOptions) -> Result<Vec<SweepRow>> {
             ),
         });
     }
-    let jobs: Vec<(usize, u64)> = opts
-        .sizes
-        .iter()
-        .flat_map(|&n| (0..opts.count as u64).map(move |k| (n, k)))
-        .map(|(n, k)| (n, opts.seed + 1000 * n as u64 + k))
-        .collect();
+    Ok(())
+}
+
+fn run_all(opts: &SweepOptions, jobs: Vec<(usize, u64)>) -> Result<Vec<SweepRow>> {
     let bar = if opts.progress {
         ProgressBar::new(jobs.len() as u64)
     } else {

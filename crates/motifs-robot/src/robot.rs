@@ -116,13 +116,16 @@ impl Robot {
     /// Keep the robot inside `walls` (see [`Walls`]).
     ///
     /// ```
-    /// use motifs_robot::{MotifKind, Platform, Robot, Selection, Walls, WheelCommand};
+    /// use motifs_robot::{MotifKind, Platform, Pose, Robot, Selection, Walls, WheelCommand};
+    /// use motifs_robot::units::{Meters, Radians};
     /// use wlc::Motifs;
     /// let p = Platform::default();
     /// let ahead = vec![WheelCommand::new(MotifKind::Straight, 0.5, None, &p).unwrap()];
+    /// let start = Pose { x: Meters(1.0), y: Meters(1.0), heading: Radians(0.0) };
     /// let mut robot = Robot::new(p, ahead, Selection::Argmax, 10.0)
+    ///     .with_start(start)
     ///     .with_walls(Walls { width: 2.0, height: 2.0, body_radius: 0.2 });
-    /// for _ in 0..100 { robot.advance(&[1.0], 0.1); } // 5 m straight at a wall 1.8 m away
+    /// for _ in 0..100 { robot.advance(&[1.0], 0.1); } // 5 m straight at a wall 0.8 m away
     /// let end = robot.behaviour().last().unwrap().pose;
     /// assert_eq!(end.x.value(), 1.8);
     /// assert_eq!(robot.wall_contacts(), 1);
