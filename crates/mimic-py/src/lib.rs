@@ -4,6 +4,8 @@
 //! maps errors: bad input (the CLI's exit status 2) raises `ValueError` with the CLI's message,
 //! a failed run `RuntimeError`. Long calls release the GIL and check for Ctrl-C between chunks
 //! (`KeyboardInterrupt`).
+// `!(v >= w)` is deliberate: unlike `v < w` it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use numpy::{
     PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
@@ -138,15 +140,16 @@ impl Network {
             )));
         }
         if times.first().is_some_and(|&t0| !(t0 >= 0.0)) {
-            return Err(PyValueError::new_err("t[0] must be ≥ 0 (the start is t = 0)"));
+            return Err(PyValueError::new_err(
+                "t[0] must be ≥ 0 (the start is t = 0)",
+            ));
         }
         let n = self.net.len();
         let x0 = x0.unwrap_or_else(|| {
             wlc::initial_state(n, self.net.pathway().order()[0] - 1, self.net.epsilon())
         });
-        let mut solver =
-            wlc::Solver::new(self.net.clone(), 0.0, &x0, wlc::Tolerances::default())
-                .map_err(wlc_err)?;
+        let mut solver = wlc::Solver::new(self.net.clone(), 0.0, &x0, wlc::Tolerances::default())
+            .map_err(wlc_err)?;
         let mut out = vec![0.0; times.len() * n];
         for (chunk_t, chunk_x) in times.chunks(CHUNK).zip(out.chunks_mut(CHUNK * n)) {
             py.detach(|| -> wlc::Result<()> {
@@ -158,7 +161,7 @@ impl Network {
             .map_err(wlc_err)?;
             py.check_signals()?;
         }
-        Ok(PyArray1::from_vec(py, out).reshape([times.len(), n])?)
+        PyArray1::from_vec(py, out).reshape([times.len(), n])
     }
 
     /// dx/dt = x ⊙ (1 − ρx) + ε at `x` (paper eq. 3).
@@ -345,7 +348,11 @@ impl Learner {
     }
 
     fn __repr__(&self) -> String {
-        format!("Learner(phase={:?}, sigma={:?})", self.phase(), self.sigma())
+        format!(
+            "Learner(phase={:?}, sigma={:?})",
+            self.phase(),
+            self.sigma()
+        )
     }
 }
 

@@ -54,8 +54,9 @@ fn config_source(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<(PathBuf
         return Ok((PathBuf::from("<dict>.toml"), text));
     }
     let path: PathBuf = config.extract()?;
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| PyValueError::new_err(format!("cannot read config {}: {e}", path.display())))?;
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        PyValueError::new_err(format!("cannot read config {}: {e}", path.display()))
+    })?;
     Ok((path, text))
 }
 
@@ -83,7 +84,11 @@ fn run(
     if let Some(s) = seed {
         match cfg.learner.as_mut() {
             Some(l) => l.seed = s,
-            None => return Err(PyValueError::new_err("seed: the config has no [learner] to seed")),
+            None => {
+                return Err(PyValueError::new_err(
+                    "seed: the config has no [learner] to seed",
+                ));
+            }
         }
     }
     let temp = out.is_none();
