@@ -384,6 +384,17 @@ fn sweep_command(
         dt,
         progress: !quiet,
     };
+    if let Ok(meta) = std::fs::symlink_metadata(out)
+        && !meta.is_file()
+    {
+        return Err(MimicError::Flag {
+            flag: "--out",
+            message: format!(
+                "{}: is not a regular file (a folder, a device, a FIFO or a link): refusing to replace it",
+                out.display()
+            ),
+        });
+    }
     let rows = crate::sweep::sweep(&opts)?;
     let parent = out
         .parent()

@@ -77,9 +77,14 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
         cfg.run.periods = p;
     }
     let folder = output_folder(&cfg, out);
+    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = interrupt.clone();
+    // Ctrl-C and SIGTERM stop the run at its next sample; what ran is written.
+    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
     let options = RunOptions {
         progress: !quiet && !json,
         teacher_only: flags.teacher_only,
+        interrupt: Some(interrupt),
     };
     let result = run_observed(&cfg, &folder, &options, &mut [])?;
     if json {
@@ -116,6 +121,12 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
             result.out.display(),
             result.summary.files.join(", ")
         );
+    }
+    if result.summary.stopped == "interrupted" {
+        return Err(crate::error::MimicError::Interrupted {
+            at_s: result.summary.stopped_at_s,
+            out: result.out.clone(),
+        });
     }
     if let Some(r) = &result.summary.rewiring
         && !r.converged

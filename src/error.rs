@@ -71,6 +71,14 @@ pub enum MimicError {
         /// Why.
         source: std::io::Error,
     },
+    /// The run was stopped (Ctrl-C, SIGTERM); what ran is written.
+    #[error("interrupted at {at_s:.3} s of behaviour; what ran is in {}", out.display())]
+    Interrupted {
+        /// The time reached, s.
+        at_s: f64,
+        /// Where the outputs are.
+        out: PathBuf,
+    },
     /// A backend that does not fit the run (its motif count, its rate).
     #[error(transparent)]
     Engine(engine::EngineError),
@@ -122,9 +130,11 @@ impl From<engine::EngineError> for MimicError {
 }
 
 impl MimicError {
-    /// The process exit status: 2 for bad input, 1 for a run that failed.
+    /// The process exit status: 2 for bad input, 1 for a run that failed, 130 for a run that
+    /// was interrupted (as a shell reports SIGINT).
     pub fn exit_code(&self) -> u8 {
         match self {
+            MimicError::Interrupted { .. } => 130,
             MimicError::Config { .. }
             | MimicError::Syntax { .. }
             | MimicError::Read { .. }

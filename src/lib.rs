@@ -35,6 +35,7 @@ pub mod recorder;
 pub mod registry;
 pub mod report;
 pub mod session;
+pub mod staging;
 pub mod summary;
 pub mod sweep;
 pub mod teacher;

@@ -6,6 +6,7 @@ use crate::config::{Config, LearnerSection, Prepared};
 use crate::error::Result;
 use crate::figures;
 use crate::recorder::{Progress, Recorder, Series, SeriesCsv};
+use crate::staging::Staging;
 use crate::summary::{
     ConfigEcho, NetworkSummary, RecordingSummary, Summary, TeacherSummary, TimingSummary,
     learned_sections,
@@ -26,13 +27,16 @@ pub struct RunResult {
 }
 
 /// How to run a config.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default)]
 pub struct RunOptions {
     /// Draw a progress bar on standard error (on a terminal only).
     pub progress: bool,
     /// The teacher's behaviour alone (`mimic render`): no learner, the same clock and backend
     /// ticks as the full run, so the teacher's outputs are the run's.
     pub teacher_only: bool,
+    /// Raised (by a Ctrl-C handler) to stop the run at the next sample; what ran is written
+    /// and `summary.json` says `"stopped": "interrupted"`.
+    pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// Where a config's outputs go: the flag, else `run.out`, else `out/<name>/`.
@@ -104,7 +108,8 @@ pub fn run_observed(
         })
     });
     let gamma0 = section.map_or_else(Vec::new, |s| s.gamma0(n));
-    let mut dir = OutputDir::create(out)?;
+    let (staging, root) = Staging::begin(out)?;
+    let mut dir = OutputDir::create(&root)?;
     let mut recorder = Recorder::new(thin, gamma0.clone());
     let mut progress = Progress::new(seconds, options.progress && section.is_some());
     let alpha = teacher.network.couplings().to_vec();
@@ -116,7 +121,11 @@ pub fn run_observed(
         )),
         None => None,
     };
-    let mut engine_run = Run::new(source, Clock::rate(rate, scale))
+    let mut engine_run = Run::new(source, Clock::rate(rate, scale));
+    if let Some(flag) = &options.interrupt {
+        engine_run = engine_run.interrupt(flag.clone());
+    }
+    engine_run = engine_run
         .observer(&mut recorder)
         .observer(&mut progress)
         .observer(&mut activity);
@@ -198,12 +207,14 @@ pub fn run_observed(
         .written()
         .iter()
         .filter(|f| f.ends_with(".svg"))
-        .filter_map(|f| Some((f.clone(), std::fs::read_to_string(out.join(f)).ok()?)))
+        .filter_map(|f| Some((f.clone(), std::fs::read_to_string(root.join(f)).ok()?)))
         .collect();
     dir.write(
         "report.html",
         crate::report::report_html(&summary, &pictures).as_bytes(),
     )?;
+    drop(dir);
+    staging.commit()?;
     Ok(RunResult {
         summary,
         out: out.to_path_buf(),
@@ -270,6 +281,7 @@ impl Outputs<'_> {
             backend_report: Vec::new(),
             recording: self.prepared.heard.as_ref().map(RecordingSummary::of),
             stopped: self.outcome.stop.name().to_string(),
+            stopped_at_s: self.outcome.t_end_s,
             periods: cfg.run.periods,
             files: Vec::new(),
         }

@@ -78,6 +78,8 @@ pub struct Summary {
     pub recording: Option<RecordingSummary>,
     /// Why the run stopped: `periods_done`, `end_of_recording`, `interrupted`.
     pub stopped: String,
+    /// The time of behaviour the run reached, s.
+    pub stopped_at_s: f64,
     /// Periods simulated.
     pub periods: usize,
     /// Files written beside the summary.

@@ -1,0 +1,184 @@
+//! Interrupted runs leave a true folder; runs never write where they must not.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+fn mimic() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_mimic"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+fn fresh(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mimic-rel-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    let _ = std::fs::remove_file(&d);
+    d
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+/// Nothing but the target itself beside it: no staging folder, no lock.
+fn no_leftovers(target: &Path) {
+    let name = target.file_name().unwrap().to_string_lossy().into_owned();
+    for e in std::fs::read_dir(target.parent().unwrap())
+        .unwrap()
+        .flatten()
+    {
+        let f = e.file_name().to_string_lossy().into_owned();
+        assert!(!f.starts_with(&format!(".{name}.")), "left behind: {f}");
+    }
+}
+
+fn signal(child: &std::process::Child, sig: &str) {
+    assert!(
+        Command::new("kill")
+            .args([sig, &child.id().to_string()])
+            .status()
+            .unwrap()
+            .success()
+    );
+}
+
+#[test]
+fn sigint_writes_what_ran_says_interrupted_and_exits_130() {
+    let out = fresh("sigint");
+    let mut child = mimic()
+        .args([
+            "run",
+            "configs/robot-flower.toml",
+            "--periods",
+            "200",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(800));
+    signal(&child, "-INT");
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    let s = summary(&out);
+    assert_eq!(s["stopped"], "interrupted");
+    let at = s["stopped_at_s"].as_f64().unwrap();
+    assert!(at > 0.0 && at < 200.0 * 42.7, "{at}");
+    for f in s["files"].as_array().unwrap() {
+        assert!(out.join(f.as_str().unwrap()).exists(), "{f}");
+    }
+    no_leftovers(&out);
+}
+
+#[test]
+fn sigkill_leaves_the_previous_run_and_a_rerun_cleans_up() {
+    let out = fresh("sigkill");
+    let o = mimic()
+        .args(["run", "configs/paper-3-neurons.toml", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let before = std::fs::read(out.join("summary.json")).unwrap();
+    let mut child = mimic()
+        .args([
+            "run",
+            "configs/robot-flower.toml",
+            "--periods",
+            "200",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(800));
+    signal(&child, "-KILL");
+    let _ = child.wait();
+    assert_eq!(
+        std::fs::read(out.join("summary.json")).unwrap(),
+        before,
+        "the previous run"
+    );
+    assert!(
+        !out.join("teacher_path.csv").exists(),
+        "nothing of the killed run beside it"
+    );
+    let o = mimic()
+        .args(["run", "configs/paper-3-neurons.toml", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    no_leftovers(&out);
+}
+
+#[test]
+fn a_second_run_into_the_same_folder_refuses_at_once() {
+    let out = fresh("twice");
+    let mut first = mimic()
+        .args([
+            "run",
+            "configs/robot-flower.toml",
+            "--periods",
+            "60",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let o = mimic()
+        .args(["run", "configs/paper-3-neurons.toml", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("another mimic run (pid"));
+    assert!(first.wait().unwrap().success());
+    assert_eq!(summary(&out)["config"]["path"], "configs/robot-flower.toml");
+    no_leftovers(&out);
+}
+
+#[test]
+fn outputs_never_replace_what_mimic_did_not_write() {
+    let o = mimic()
+        .args(["run", "configs/paper-3-neurons.toml", "--out", "/dev/null"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/dev/null: is not a folder"));
+    let o = mimic()
+        .args([
+            "sweep",
+            "--n",
+            "3",
+            "--count",
+            "1",
+            "--out",
+            "/dev/null",
+            "--quiet",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/dev/null: is not a regular file"));
+    let theirs = fresh("theirs");
+    std::fs::create_dir_all(&theirs).unwrap();
+    std::fs::write(theirs.join("notes.txt"), "mine").unwrap();
+    let o = mimic()
+        .args(["run", "configs/paper-3-neurons.toml", "--out"])
+        .arg(&theirs)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("holds files no mimic run wrote"));
+    assert_eq!(
+        std::fs::read_to_string(theirs.join("notes.txt")).unwrap(),
+        "mine"
+    );
+}
