@@ -273,11 +273,27 @@ fn bad_configs_exit_2_with_file_line_and_key() {
         ),
         (
             "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[learner]\nsed = 3\n",
-            "unknown field `sed`",
+            "bad.toml:5:1: learner.sed: not a key of [learner]: allowed seed, gamma0,",
         ),
         (
             "[teacher]\norder = [1, 2, 3]\nalpha = \"fast\"\n",
-            "bad.toml:3:9:",
+            "bad.toml:3:9: teacher.alpha: expected a list (one number in (0, 1) per motif), got the string \"fast\"",
+        ),
+        (
+            "[network]\nepsilon = \"small\"\n[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n",
+            "bad.toml:2:11: network.epsilon: expected a number (0 < ε < 0.5), got the string \"small\"",
+        ),
+        (
+            "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\nalpha = [0.2, 0.5, 0.3]\n",
+            "bad.toml:4:1: teacher.alpha: given twice: each key once",
+        ),
+        (
+            "network = 5\n[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n",
+            "bad.toml:1:11: network: expected a table",
+        ),
+        (
+            "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[run]\nperiods = 2.5\n",
+            "bad.toml:5:11: run.periods: expected an integer (1..=100000), got the number 2.5",
         ),
         (
             "[teacher]\norder = [1, 5, 3]\nalpha = [0.2, 0.5, 0.3]\n",

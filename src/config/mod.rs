@@ -37,6 +37,39 @@ struct RawBackendKind {
     kind: Spanned<String>,
 }
 
+/// What each generic key allows, for the messages of type errors.
+const HINTS: &[(&str, &str)] = &[
+    ("network", "[network] with epsilon, time_scale_s"),
+    ("network.epsilon", "0 < ε < 0.5"),
+    ("network.time_scale_s", "seconds per model time unit > 0"),
+    (
+        "teacher",
+        "[teacher] with order and alpha or durations_s, or recording",
+    ),
+    (
+        "teacher.order",
+        "the motifs 1..=n in cycle order, e.g. [1, 3, 2]",
+    ),
+    ("teacher.alpha", "one number in (0, 1) per motif"),
+    ("teacher.durations_s", "one duration > 0 s per motif"),
+    ("teacher.recording", "a file name"),
+    (
+        "learner",
+        "[learner] with seed, gamma0, initial_order, observe, sample_rate_hz, noise",
+    ),
+    ("learner.seed", "≥ 0"),
+    ("learner.gamma0", "one number > 0 per motif"),
+    ("learner.initial_order", "a permutation of 1..=n"),
+    ("learner.observe", "\"state\" or \"recording\""),
+    ("learner.sample_rate_hz", "0 < rate ≤ 1e6 Hz"),
+    ("learner.noise", "0 ≤ noise < 1"),
+    ("run", "[run] with periods, sample_rate_hz, out"),
+    ("run.periods", "1..=100000"),
+    ("run.sample_rate_hz", "0 < rate ≤ 1e6 Hz"),
+    ("run.out", "a folder name"),
+    ("backend", "[backend] with kind and the kind's keys"),
+];
+
 /// How the teacher's rhythm is given.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TeacherRhythm {
@@ -209,7 +242,7 @@ impl Config {
     /// As [`Config::load`].
     pub fn parse_with(path: &Path, text: &str, registry: &Registry) -> Result<Self> {
         let src = Source::new(path, text);
-        let raw: RawConfig = toml::from_str(text).map_err(|e| src.syntax(&e))?;
+        let raw: RawConfig = toml::from_str(text).map_err(|e| src.syntax_with(&e, HINTS))?;
         let (epsilon, time_scale_s) = sections::network(&src, raw.network.as_ref())?;
         let recording = raw.teacher.get_ref().recording.as_ref();
         let teacher = match recording {

@@ -24,7 +24,7 @@ fn located_errors_name_key_value_and_range() {
     );
     assert!(
         err("[teacher]\norder = [1, 2, 3]\nalpah = [0.5, 0.5, 0.5]\n")
-            .contains("unknown field `alpah`")
+            .contains("teacher.alpah: not a key of [teacher]")
     );
     assert!(err("[teacher]\norder = [1, 2, 3]\n").contains("give exactly one of alpha"));
     assert!(

@@ -102,11 +102,70 @@ impl<'a> Source<'a> {
         })
     }
 
-    /// A parser error, located.
+    /// A parser error, located and worded for a person: the dotted key it is at, what was
+    /// expected and what was found (`network.epsilon: expected a number (0 < ε < 0.5), got the
+    /// string "small"`), no internal type names. `hints` gives the allowed values of keys.
     pub fn syntax(&self, e: &toml::de::Error) -> ConfigError {
-        ConfigError::Syntax {
-            location: self.locate(e.span().map_or(0, |s| s.start)),
-            message: e.message().trim().to_string(),
+        self.syntax_with(e, &[])
+    }
+
+    /// [`Source::syntax`] with `(key, allowed)` hints for the message.
+    pub fn syntax_with(&self, e: &toml::de::Error, hints: &[(&str, &str)]) -> ConfigError {
+        let offset = e.span().map_or(0, |s| s.start);
+        let location = self.locate(offset);
+        let raw = e.message().trim();
+        let duplicate = raw.starts_with("duplicate key");
+        let found_key = if duplicate {
+            key_by_text(self.text, offset)
+        } else {
+            key_at(self.text, offset)
+        };
+        let Some(key) = found_key else {
+            return ConfigError::Syntax {
+                location,
+                message: raw.to_string(),
+            };
+        };
+        // `teacher.alpha[2]` takes the hint of `teacher.alpha`.
+        let base = key.split('[').next().unwrap_or(&key);
+        let hint = hints
+            .iter()
+            .find(|(k, _)| *k == base)
+            .map(|(_, h)| format!(" ({h})"))
+            .unwrap_or_default();
+        let message = if let Some(rest) = raw.strip_prefix("invalid type: ") {
+            match rest.split_once(", expected ") {
+                Some((got, want)) => {
+                    format!("expected {}{hint}, got {}", expected(want), found(got))
+                }
+                None => raw.to_string(),
+            }
+        } else if raw.starts_with("duplicate key") {
+            "given twice: each key once".to_string()
+        } else if let Some(rest) = raw.strip_prefix("unknown field ") {
+            let allowed = rest
+                .split_once("expected one of ")
+                .map_or(String::new(), |(_, a)| {
+                    format!(": allowed {}", a.replace('`', ""))
+                });
+            let table = key
+                .rsplit_once('.')
+                .map_or("the top level".into(), |(t, _)| format!("[{t}]"));
+            format!("not a key of {table}{allowed}")
+        } else if let Some(rest) = raw.strip_prefix("invalid value: ") {
+            match rest.split_once(", expected ") {
+                Some((got, want)) => {
+                    format!("expected {}{hint}, got {}", expected(want), found(got))
+                }
+                None => raw.to_string(),
+            }
+        } else {
+            raw.to_string()
+        };
+        ConfigError::Value {
+            location,
+            key,
+            message,
         }
     }
 
@@ -214,6 +273,118 @@ impl<'a> Source<'a> {
                 }
             },
         }
+    }
+}
+
+/// The dotted key written at `offset` (for keys the parser drops, like a repeated one): the
+/// key's name there and the last `[table]` header above it.
+fn key_by_text(text: &str, offset: usize) -> Option<String> {
+    let start = text[..offset.min(text.len())]
+        .rfind('\n')
+        .map_or(0, |i| i + 1);
+    let line = text[start..].lines().next()?;
+    let name = line.split('=').next()?.trim();
+    if name.is_empty() {
+        return None;
+    }
+    let header = text[..start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    Some(match header {
+        Some(h) if !h.is_empty() => format!("{h}.{name}"),
+        _ => name.to_string(),
+    })
+}
+
+/// serde's name of an expected type, in words.
+fn expected(want: &str) -> String {
+    let w = want.trim();
+    match w {
+        "f64" | "f32" => "a number".into(),
+        "i64" | "u64" | "i32" | "u32" | "usize" | "u8" => "an integer".into(),
+        "a boolean" | "bool" => "true or false".into(),
+        "a sequence" => "a list".into(),
+        "a string" => "a string in quotes".into(),
+        _ if w.starts_with("struct ") || w.starts_with("a map") || w == "map" => "a table".into(),
+        _ if w.starts_with("an array of length") => w.replace("an array", "a list"),
+        _ => w.into(),
+    }
+}
+
+/// serde's description of what was found, in words.
+fn found(got: &str) -> String {
+    let g = got.trim();
+    let value = |prefix: &str| {
+        g.strip_prefix(prefix)
+            .map(|v| v.trim_matches('`').to_string())
+    };
+    if let Some(v) = value("string ") {
+        return format!("the string {v}");
+    }
+    if let Some(v) = value("integer ") {
+        return format!("the integer {v}");
+    }
+    if let Some(v) = value("floating point ") {
+        return format!("the number {v}");
+    }
+    if let Some(v) = value("boolean ") {
+        return v;
+    }
+    match g {
+        "sequence" => "a list".into(),
+        "map" => "a table".into(),
+        _ => g.into(),
+    }
+}
+
+/// The dotted key whose value (or key) lies at byte `offset` of a TOML text, e.g.
+/// `teacher.alpha[2]`.
+///
+/// ```
+/// let text = "[teacher]\norder = [1, 3, 2]\nalpha = [0.2, \"x\", 0.8]\n";
+/// assert_eq!(engine::config::key_at(text, text.find("\"x\"").unwrap()).as_deref(), Some("teacher.alpha[1]"));
+/// ```
+pub fn key_at(text: &str, offset: usize) -> Option<String> {
+    let (doc, _) = DeTable::parse_recoverable(text);
+    find_in_table(doc.get_ref(), "", offset)
+}
+
+/// Depth first: a key whose name or (non-table) value holds `offset`. Tables opened by a
+/// `[header]` do not span their keys, so every table is searched.
+fn find_in_table(table: &DeTable<'_>, path: &str, offset: usize) -> Option<String> {
+    for (k, v) in table.iter() {
+        let name: &str = k.get_ref();
+        let here = if path.is_empty() {
+            name.to_string()
+        } else {
+            format!("{path}.{name}")
+        };
+        if k.span().contains(&offset) {
+            return Some(here);
+        }
+        if let Some(found) = find_in_value(v, &here, offset) {
+            return Some(found);
+        }
+    }
+    None
+}
+
+fn find_in_value(v: &Spanned<DeValue<'_>>, here: &str, offset: usize) -> Option<String> {
+    match v.get_ref() {
+        DeValue::Table(t) => find_in_table(t, here, offset)
+            .or_else(|| v.span().contains(&offset).then(|| here.to_string())),
+        DeValue::Array(items) => {
+            for (j, item) in items.iter().enumerate() {
+                if let Some(found) = find_in_value(item, &format!("{here}[{j}]"), offset) {
+                    return Some(found);
+                }
+            }
+            v.span().contains(&offset).then(|| here.to_string())
+        }
+        _ => (v.span().contains(&offset) || v.span().start == offset).then(|| here.to_string()),
     }
 }
 
