@@ -30,6 +30,9 @@ pub struct Target {
     /// Print nothing but errors.
     #[arg(long)]
     pub quiet: bool,
+    /// Run past the documented work and output limits (see `mimic check`).
+    #[arg(long = "allow-large")]
+    pub allow_large: bool,
 }
 
 impl Target {
@@ -47,6 +50,7 @@ impl Target {
             quiet: self.quiet,
             json,
             teacher_only,
+            allow_large: self.allow_large,
         }
     }
 }
@@ -82,6 +86,9 @@ pub enum Command {
     Check {
         /// The config file.
         config: PathBuf,
+        /// Accept runs past the documented work and output limits.
+        #[arg(long = "allow-large")]
+        allow_large: bool,
     },
     /// Play a config's teacher (or what a run's learner learned) at wall-clock pace: one JSON
     /// line per control tick on stdout, for a bridge to a real robot; Ctrl-C or a closed pipe
@@ -467,8 +474,11 @@ pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
             &target.flags(None, false, true),
             &registry,
         ),
-        Command::Check { config } => crate::config::Config::load_with(&config, &registry)
-            .and_then(|cfg| cfg.prepare().map(|_| cfg))
+        Command::Check {
+            config,
+            allow_large,
+        } => crate::config::Config::load_with(&config, &registry)
+            .and_then(|cfg| crate::plan::plan(&cfg, allow_large).map(|_| cfg))
             .map(|cfg| {
                 println!("{}: ok ({} motifs)", cfg.path.display(), cfg.n());
             }),

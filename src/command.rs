@@ -27,6 +27,7 @@ pub fn run_command(
             quiet,
             json,
             teacher_only: false,
+            allow_large: false,
         },
         &Registry::default(),
     )
@@ -47,6 +48,8 @@ pub struct RunFlags<'a> {
     pub json: bool,
     /// `mimic render`: the teacher alone.
     pub teacher_only: bool,
+    /// `--allow-large`.
+    pub allow_large: bool,
 }
 
 /// `mimic run` / `mimic render` with all flags.
@@ -68,10 +71,10 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
         }
     }
     if let Some(p) = periods {
-        if p == 0 {
+        if !(1..=100_000).contains(&p) {
             return Err(crate::error::MimicError::Flag {
                 flag: "--periods",
-                message: "0 is out of range: allowed 1..=100000".into(),
+                message: format!("{p} is out of range: allowed 1..=100000 (as run.periods)"),
             });
         }
         cfg.run.periods = p;
@@ -85,6 +88,7 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
         progress: !quiet && !json,
         teacher_only: flags.teacher_only,
         interrupt: Some(interrupt),
+        allow_large: flags.allow_large,
     };
     let result = run_observed(&cfg, &folder, &options, &mut [])?;
     if json {

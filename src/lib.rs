@@ -29,6 +29,7 @@ pub mod drive;
 pub mod error;
 pub mod figures;
 pub mod metrics;
+pub mod plan;
 #[cfg(feature = "playback")]
 pub mod playback;
 pub mod recorder;

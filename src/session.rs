@@ -37,6 +37,8 @@ pub struct RunOptions {
     /// Raised (by a Ctrl-C handler) to stop the run at the next sample; what ran is written
     /// and `summary.json` says `"stopped": "interrupted"`.
     pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    /// Run past the work and output limits of [`crate::plan`].
+    pub allow_large: bool,
 }
 
 /// Where a config's outputs go: the flag, else `run.out`, else `out/<name>/`.
@@ -77,8 +79,7 @@ pub fn run_observed(
     options: &RunOptions,
     extra: &mut [&mut dyn Observer],
 ) -> Result<RunResult> {
-    let prepared = cfg.prepare()?;
-    let teacher = Teacher::from_config(cfg, &prepared.teacher)?;
+    let crate::plan::Plan { prepared, teacher } = crate::plan::plan(cfg, options.allow_large)?;
     let n = teacher.network.len();
     let scale = teacher.time_scale_s;
     let seconds = cfg.run.periods as f64 * teacher.period_s();

@@ -51,6 +51,24 @@ impl Teacher {
                             message: e.to_string(),
                         }
                     }
+                    wlc::WlcError::CalibrationFailed { .. } => {
+                        // Name the two motifs whose targets are furthest apart.
+                        let by = |a: &(usize, &f64), b: &(usize, &f64)| a.1.total_cmp(b.1);
+                        let longest = d.iter().enumerate().max_by(by).map_or((0, 0.0), |(j, v)| (j, *v));
+                        let shortest = d.iter().enumerate().min_by(by).map_or((0, 0.0), |(j, v)| (j, *v));
+                        crate::error::MimicError::Infeasible {
+                            file: cfg.path.clone(),
+                            key: "teacher.durations_s",
+                            message: format!(
+                                "{e}: one network cannot make these on-times together; motif {} ({} s) is {:.3e} times motif {} ({} s): bring the targets closer",
+                                longest.0 + 1,
+                                longest.1,
+                                longest.1 / shortest.1,
+                                shortest.0 + 1,
+                                shortest.1
+                            ),
+                        }
+                    }
                     other => other.into(),
                 })?;
                 (

@@ -182,3 +182,51 @@ fn outputs_never_replace_what_mimic_did_not_write() {
         "mine"
     );
 }
+
+/// What `run` would reject because of the config's own values, `check` rejects with the same
+/// message and exit status 2.
+#[test]
+fn check_and_run_reject_the_same_configs_with_the_same_message() {
+    let dir = fresh("same");
+    std::fs::create_dir_all(&dir).unwrap();
+    let big: Vec<String> = (1..=10_002).map(|j| j.to_string()).collect();
+    let cases = [
+        (
+            format!(
+                "[network]\nepsilon = 1e-4\n[teacher]\norder = [{}]\nalpha = [{}]\n",
+                big.join(","),
+                vec!["0.5"; 10_002].join(",")
+            ),
+            "network.epsilon: 0.0001 allows at most n = 10000 motifs",
+        ),
+        (
+            "[network]\ntime_scale_s = 1e-10\n[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 0.5, 0.3]\n[learner]\n".into(),
+            "learner.sample_rate_hz: the teacher's period 3.908e-9 s is shorter than two sample intervals",
+        ),
+        (
+            "[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 0.6, 0.8]\n[learner]\n[run]\nperiods = 100000\n".into(),
+            "run.sample_rate_hz: the run would write",
+        ),
+        (
+            "[teacher]\norder = [1, 3, 2]\ndurations_s = [1.0, 1.0, 1e9]\n".into(),
+            "teacher.durations_s:",
+        ),
+    ];
+    for (text, want) in &cases {
+        std::fs::write(dir.join("c.toml"), text).unwrap();
+        let mut messages = Vec::new();
+        for verb in ["check", "run"] {
+            let args: &[&str] = if verb == "run" {
+                &["run", "c.toml", "--quiet"]
+            } else {
+                &["check", "c.toml"]
+            };
+            let o = mimic().args(args).current_dir(&dir).output().unwrap();
+            let err = String::from_utf8_lossy(&o.stderr).into_owned();
+            assert_eq!(o.status.code(), Some(2), "{verb}: {err}");
+            assert!(err.contains(want), "{verb}: want {want}, got {err}");
+            messages.push(err);
+        }
+        assert_eq!(messages[0], messages[1]);
+    }
+}

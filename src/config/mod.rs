@@ -278,6 +278,22 @@ impl Config {
                 )?);
             }
         };
+        // x0 = (1 − (n − 1)ε, ε, …, ε) must be a positive state.
+        if n >= 2 && (n - 1) as f64 * epsilon >= 1.0 {
+            let n_max = ((1.0 / epsilon) - 1e-12).floor() as usize + 1;
+            let span = raw
+                .network
+                .as_ref()
+                .and_then(|_| text.find("epsilon"))
+                .map_or(raw.teacher.span(), |at| at..at + 7);
+            return Ok(src.error(
+                span,
+                "network.epsilon",
+                format!(
+                    "{epsilon} allows at most n = {n_max} motifs (the first motif starts at 1 − (n − 1)ε, which must stay > 0), but there are {n}: a smaller epsilon, or fewer motifs"
+                ),
+            )?);
+        }
         let learner = match &raw.learner {
             Some(l) => Some(sections::learner(&src, l, n, recording.is_some())?),
             None => None,
