@@ -449,8 +449,14 @@ fn bad_robot_configs_exit_2() {
     let dir = temp_dir("badrobot");
     let base =
         "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[backend]\nkind = \"robot\"\n";
-    let m =
-        |k: &str| format!("[[backend.motifs]]\nkind = \"{k}\"\nspeed_mps = 0.1\nradius_m = 0.17\n");
+    let m = |k: &str| {
+        let radius = if k == "straight" {
+            ""
+        } else {
+            "radius_m = 0.17\n"
+        };
+        format!("[[backend.motifs]]\nkind = \"{k}\"\nspeed_mps = 0.1\n{radius}")
+    };
     let cases = [
         (
             format!("{base}{}{}", m("straight"), m("left")),
@@ -472,6 +478,32 @@ fn bad_robot_configs_exit_2() {
             "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n[backend]\nkind = \"laser\"\n"
                 .to_string(),
             "backend.kind: \"laser\" is not a backend",
+        ),
+        (
+            format!(
+                "{base}{}{}[[backend.motifs]]\nkind = \"straight\"\nspeed_mps = 0.1\nradius_m = 0.2\n",
+                m("left"),
+                m("right")
+            ),
+            "backend.motifs[2].radius_m: means nothing for a \"straight\" motif: it takes speed_mps",
+        ),
+        (
+            format!(
+                "{base}gating = \"argmax\"\n{}{}{}",
+                m("left"),
+                m("right"),
+                m("left")
+            ),
+            "backend.gating: not a robot key: allowed kind, selection,",
+        ),
+        (
+            format!(
+                "{base}start = [nan, 1.0, 0.0]\n{}{}{}",
+                m("left"),
+                m("right"),
+                m("left")
+            ),
+            "backend.start: [NaN, 1.0, 0.0]: allowed finite numbers",
         ),
     ];
     assert_rejected(&dir, &cases);
@@ -578,6 +610,46 @@ fn bad_audio_configs_exit_2() {
                 tone("330.0")
             ),
             "backend.motifs[2].speed_mps: not an audio motif key: allowed kind, hz,",
+        ),
+        (
+            format!(
+                "{base}{}{}[[backend.motifs]]\nkind = \"tone\"\nhz = 100.0\nvowel = \"a\"\n",
+                tone("440.0"),
+                tone("330.0")
+            ),
+            "backend.motifs[2].vowel: means nothing for a \"tone\" motif: it takes hz, waveform, harmonics",
+        ),
+        (
+            format!(
+                "{base}{}{}[[backend.motifs]]\nkind = \"tone\"\nhz = 100.0\nwaveform = \"saw\"\nharmonics = [1.0]\n",
+                tone("440.0"),
+                tone("330.0")
+            ),
+            "backend.motifs[2].harmonics: give waveform or harmonics, not both",
+        ),
+        (
+            format!(
+                "{base}{}{}[[backend.motifs]]\nkind = \"tone\"\nhz = 100.0\nharmonics = []\n",
+                tone("440.0"),
+                tone("330.0")
+            ),
+            "backend.motifs[2].harmonics: [] cannot sound",
+        ),
+        (
+            format!(
+                "{base}{}{}[[backend.motifs]]\nkind = \"vowel\"\nf0_hz = 100.0\nformants = [[1e9, -5.0]]\n",
+                tone("440.0"),
+                tone("330.0")
+            ),
+            "backend.motifs[2].formants: [(1000000000.0, -5.0)] cannot sound",
+        ),
+        (
+            format!(
+                "{base}{}{}[[backend.motifs]]\nkind = \"clip\"\npath = \"/dev/zero\"\n",
+                tone("440.0"),
+                tone("330.0")
+            ),
+            "/dev/zero: is not a regular file (a device or a FIFO)",
         ),
         (
             format!(

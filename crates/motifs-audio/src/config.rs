@@ -212,14 +212,69 @@ fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Res
             None => src.error(m.span(), format!("{key}.{name}"), "missing"),
         }
     };
+    let takes: &[&str] = match raw.kind.get_ref().as_str() {
+        "tone" => &["hz", "waveform", "harmonics"],
+        "vowel" => &["f0_hz", "vowel", "formants"],
+        "noise" => &["decay_s"],
+        "clip" => &["path", "stretch_s"],
+        _ => &[],
+    };
+    let given = [
+        ("hz", raw.hz.as_ref().map(Spanned::span)),
+        ("waveform", raw.waveform.as_ref().map(Spanned::span)),
+        ("harmonics", raw.harmonics.as_ref().map(Spanned::span)),
+        ("f0_hz", raw.f0_hz.as_ref().map(Spanned::span)),
+        ("vowel", raw.vowel.as_ref().map(Spanned::span)),
+        ("formants", raw.formants.as_ref().map(Spanned::span)),
+        ("decay_s", raw.decay_s.as_ref().map(Spanned::span)),
+        ("path", raw.path.as_ref().map(Spanned::span)),
+        ("stretch_s", raw.stretch_s.as_ref().map(Spanned::span)),
+    ];
+    if !takes.is_empty() {
+        for (name, span) in given.iter().cloned() {
+            if let Some(span) = span
+                && !takes.contains(&name)
+            {
+                return src.error(
+                    span,
+                    format!("{key}.{name}"),
+                    format!(
+                        "means nothing for a {:?} motif: it takes {}",
+                        raw.kind.get_ref(),
+                        takes.join(", ")
+                    ),
+                );
+            }
+        }
+    }
+    for (a, b) in [("waveform", "harmonics"), ("vowel", "formants")] {
+        let span_of = |n: &str| given.iter().find(|g| g.0 == n).and_then(|g| g.1.clone());
+        if let (Some(_), Some(span)) = (span_of(a), span_of(b)) {
+            return src.error(
+                span,
+                format!("{key}.{b}"),
+                format!("give {a} or {b}, not both"),
+            );
+        }
+    }
     Ok(match raw.kind.get_ref().as_str() {
         "tone" => {
             let hz = need(&raw.hz, "hz")?;
             match &raw.harmonics {
-                Some(h) => Sound::Tone {
-                    hz,
-                    partials: h.get_ref().iter().map(|v| *v.get_ref()).collect(),
-                },
+                Some(h) => {
+                    let partials: Vec<f64> = h.get_ref().iter().map(|v| *v.get_ref()).collect();
+                    let audible = partials.iter().all(|a| a.is_finite() && *a >= 0.0)
+                        && partials.iter().any(|a| *a > 0.0)
+                        && partials.iter().all(|a| *a <= 1e6);
+                    if !audible {
+                        return src.error(
+                            h.span(),
+                            format!("{key}.harmonics"),
+                            format!("{partials:?} cannot sound: allowed amplitudes 0 ≤ a ≤ 1e6, at least one > 0, fundamental first"),
+                        );
+                    }
+                    Sound::Tone { hz, partials }
+                }
                 None => {
                     let waveform = match src.choice(
                         &format!("{key}.waveform"),
@@ -240,11 +295,25 @@ fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Res
         "vowel" => {
             let f0_hz = need(&raw.f0_hz, "f0_hz")?;
             let formants = match (&raw.formants, &raw.vowel) {
-                (Some(f), _) => f
-                    .get_ref()
-                    .iter()
-                    .map(|p| (p.get_ref()[0], p.get_ref()[1]))
-                    .collect(),
+                (Some(f), _) => {
+                    let formants: Vec<(f64, f64)> = f
+                        .get_ref()
+                        .iter()
+                        .map(|p| (p.get_ref()[0], p.get_ref()[1]))
+                        .collect();
+                    let ok = !formants.is_empty()
+                        && formants
+                            .iter()
+                            .all(|&(c, b)| c > 0.0 && c < nyquist && b > 0.0 && b.is_finite());
+                    if !ok {
+                        return src.error(
+                            f.span(),
+                            format!("{key}.formants"),
+                            format!("{formants:?} cannot sound: allowed at least one [centre_hz, bandwidth_hz] with 0 < centre < {nyquist} and bandwidth > 0"),
+                        );
+                    }
+                    formants
+                }
                 (None, Some(v)) => match vowel_formants(v.get_ref()) {
                     Some(f) => f,
                     None => {
@@ -289,6 +358,23 @@ fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Res
                 Ok(a) => a,
                 Err(e) => return src.error(p.span(), format!("{key}.path"), e.to_string()),
             };
+            let samples = audio.to_mono();
+            if samples.is_empty()
+                || audio.sample_rate == 0
+                || samples.iter().any(|v| !v.is_finite())
+            {
+                return src.error(
+                    p.span(),
+                    format!("{key}.path"),
+                    format!(
+                        "{}: cannot sound: {} samples at {} Hz{}: allowed a clip with samples, a rate > 0 and finite values",
+                        p.get_ref(),
+                        samples.len(),
+                        audio.sample_rate,
+                        if samples.iter().any(|v| !v.is_finite()) { ", some not finite" } else { "" }
+                    ),
+                );
+            }
             let stretch_s = raw.stretch_s.as_ref().map(|s| *s.get_ref());
             if let Some(s) = stretch_s.filter(|s| !(*s > 0.0 && s.is_finite())) {
                 return src.error(
@@ -298,7 +384,7 @@ fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Res
                 );
             }
             Sound::Clip {
-                samples: audio.to_mono(),
+                samples,
                 sample_rate: audio.sample_rate as f64,
                 looped: stretch_s.is_none(),
                 stretch_s: stretch_s.unwrap_or(1.0),

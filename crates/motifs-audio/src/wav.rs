@@ -24,6 +24,14 @@ pub enum WavError {
         /// What it is.
         format: String,
     },
+    /// Not a regular file, or larger than [`MAX_FILE_BYTES`]: refused before reading.
+    #[error("{path}: {why}")]
+    NotAFile {
+        /// The path.
+        path: String,
+        /// What it is instead.
+        why: String,
+    },
     /// Writing failed.
     #[error("{path}: cannot write WAV: {source}")]
     Write {
@@ -33,6 +41,9 @@ pub enum WavError {
         source: hound::Error,
     },
 }
+
+/// The largest recording or clip read: 2 GiB.
+pub const MAX_FILE_BYTES: u64 = 2 << 30;
 
 /// Sample format of a written file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -176,6 +187,26 @@ pub fn decode(bytes: &[u8], name: &str) -> Result<Audio, WavError> {
 /// As [`decode`], or the file cannot be read.
 pub fn read(path: &Path) -> Result<Audio, WavError> {
     let name = path.display().to_string();
+    // A FIFO would block for ever, a device would stream without end: look before reading.
+    let refuse = |why: String| WavError::NotAFile {
+        path: name.clone(),
+        why,
+    };
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_dir() => return Err(refuse("is a folder, not a WAV file".into())),
+        Ok(m) if !m.is_file() => {
+            return Err(refuse(
+                "is not a regular file (a device or a FIFO): allowed a WAV file".into(),
+            ));
+        }
+        Ok(m) if m.len() > MAX_FILE_BYTES => {
+            return Err(refuse(format!(
+                "is {} bytes: allowed at most {MAX_FILE_BYTES} (about 3 hours of 44.1 kHz stereo 16-bit)",
+                m.len()
+            )));
+        }
+        _ => {}
+    }
     let bytes = std::fs::read(path).map_err(|e| WavError::Read {
         path: name.clone(),
         source: hound::Error::IoError(e),

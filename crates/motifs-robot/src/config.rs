@@ -386,6 +386,34 @@ fn motif(
             );
         }
     };
+    // Keys that mean nothing for this kind are mistakes, not defaults.
+    let takes: &[&str] = match kind {
+        MotifKind::Straight => &["speed_mps"],
+        MotifKind::Left | MotifKind::Right => &["speed_mps", "radius_m"],
+        MotifKind::Spin => &["turn_rate_deg_s"],
+    };
+    for (name, given) in [
+        ("speed_mps", raw.speed_mps.as_ref().map(Spanned::span)),
+        ("radius_m", raw.radius_m.as_ref().map(Spanned::span)),
+        (
+            "turn_rate_deg_s",
+            raw.turn_rate_deg_s.as_ref().map(Spanned::span),
+        ),
+    ] {
+        if let Some(span) = given
+            && !takes.contains(&name)
+        {
+            return src.error(
+                span,
+                format!("{key}.{name}"),
+                format!(
+                    "means nothing for a {:?} motif: it takes {}",
+                    raw.kind.get_ref(),
+                    takes.join(", ")
+                ),
+            );
+        }
+    }
     let speed = match kind {
         MotifKind::Spin => match &raw.turn_rate_deg_s {
             Some(r) => r.get_ref().to_radians(),
