@@ -15,6 +15,7 @@
 //!     alpha = [0.2, 0.6, 0.8]
 //! "#).unwrap();
 //! let dir = std::env::temp_dir().join("mimic-doc-example");
+//! let _ = std::fs::remove_dir_all(&dir);
 //! let result = mimic::session::run(&cfg, &dir).unwrap();
 //! assert_eq!(result.summary.teacher.observed_order, vec![1, 3, 2]);
 //! ```

@@ -15,6 +15,36 @@ pub fn settled_from<T>(times: &[f64], values: &[T], ok: impl Fn(&T) -> bool) -> 
     since
 }
 
+/// [`settled_from`] as a stream: push each sample's time and whether it is fine.
+///
+/// ```
+/// let mut s = mimic::metrics::Settled::default();
+/// for (t, ok) in [(0.0, false), (1.0, true), (2.0, false), (3.0, true), (4.0, true)] {
+///     s.push(t, ok);
+/// }
+/// assert_eq!(s.since(), Some(3.0));
+/// ```
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Settled {
+    since: Option<f64>,
+}
+
+impl Settled {
+    /// One sample.
+    pub fn push(&mut self, t: f64, ok: bool) {
+        if ok {
+            self.since.get_or_insert(t);
+        } else {
+            self.since = None;
+        }
+    }
+
+    /// The time from which every sample was fine; `None` if the last was not.
+    pub fn since(&self) -> Option<f64> {
+        self.since
+    }
+}
+
 /// Least-squares slope of `ln y` against `t` (points with y > floor only): the exponential
 /// rate at which y decays is minus this.
 pub fn log_slope(points: &[(f64, f64)], floor: f64) -> Option<f64> {

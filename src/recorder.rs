@@ -36,12 +36,18 @@ impl Recording {
     }
 }
 
+/// Series kept for the pictures at most: past this, every other point is dropped and the
+/// stride doubled, so memory stays bounded however long the run (the CSVs keep every sample).
+pub const MAX_POINTS: usize = 100_000;
+
 /// Keeps every `thin`-th sample of the teacher's x, the learner's y and γ (the rate of the
-/// CSV outputs), the ranges of x and y over every sample, and both networks' switches.
+/// CSV outputs; decimated past [`MAX_POINTS`]), the ranges of x and y over every sample, both
+/// networks' switches, and the timing numbers of the summary computed as the samples pass
+/// (at every output sample, decimated or not).
 ///
 /// ```
 /// use engine::{Observer, Sample};
-/// let mut r = mimic::recorder::Recorder::new(2, vec![0.5; 2]);
+/// let mut r = mimic::recorder::Recorder::new(2, vec![0.5; 2], vec![0.5; 2], 1.0);
 /// for k in 0..4 {
 ///     r.sample(&Sample { index: k, t_s: k as f64, t: k as f64, x: &[0.9, 0.1],
 ///         observed: &[0.9, 0.1], y: None, learner: None });
@@ -60,18 +66,48 @@ pub struct Recorder {
     pub gamma: Vec<Vec<f64>>,
     /// γ0.
     pub gamma0: Vec<f64>,
+    stride: usize,
+    kept: usize,
+    alpha: Vec<f64>,
+    seconds_per_unit: f64,
+    /// Since when max |γ − α| < 1e-3 (s).
+    pub settled_1e3: crate::metrics::Settled,
+    /// Since when every γ_j is in (0, 1) (s).
+    pub settled_unit: crate::metrics::Settled,
+    /// (t_end model units, max |γ − α|) at the end of each tuning interval.
+    pub tuning_points: Vec<(f64, f64)>,
+    pending_ends: std::collections::VecDeque<f64>,
 }
 
 impl Recorder {
-    /// Keep every `thin`-th sample; `gamma0` is echoed into the summary.
-    pub fn new(thin: usize, gamma0: Vec<f64>) -> Self {
+    /// Keep every `thin`-th sample; `gamma0` is echoed into the summary; `alpha` (the
+    /// teacher's) and the time scale serve the timing numbers.
+    pub fn new(thin: usize, gamma0: Vec<f64>, alpha: Vec<f64>, seconds_per_unit: f64) -> Self {
         Self {
             thin: thin.max(1),
             teacher: Recording::empty(),
             learner: Recording::empty(),
             gamma: Vec::new(),
             gamma0,
+            stride: 1,
+            kept: 0,
+            alpha,
+            seconds_per_unit,
+            settled_1e3: Default::default(),
+            settled_unit: Default::default(),
+            tuning_points: Vec::new(),
+            pending_ends: Default::default(),
         }
+    }
+
+    /// Drop every other kept point and keep every second one from now on.
+    fn halve(&mut self) {
+        every_other(&mut self.teacher.trace.t);
+        every_other(&mut self.teacher.trace.x);
+        every_other(&mut self.learner.trace.t);
+        every_other(&mut self.learner.trace.x);
+        every_other(&mut self.gamma);
+        self.stride *= 2;
     }
 }
 
@@ -81,7 +117,33 @@ impl Observer for Recorder {
         if let Some(y) = s.y {
             self.learner.extend_range(y);
         }
-        if s.index % self.thin == 0 {
+        if s.index % self.thin != 0 {
+            return;
+        }
+        if let Some(l) = s.learner {
+            let g = l.gamma();
+            let err = crate::metrics::max_abs_error(g, &self.alpha);
+            self.settled_1e3.push(s.t_s, err < 1e-3);
+            self.settled_unit
+                .push(s.t_s, g.iter().all(|v| *v > 0.0 && *v < 1.0));
+            while let Some(&t_end) = self.pending_ends.front() {
+                if s.t_s >= t_end * self.seconds_per_unit {
+                    self.tuning_points.push((t_end, err));
+                    self.pending_ends.pop_front();
+                } else {
+                    break;
+                }
+            }
+        }
+        let k = self.kept;
+        self.kept += 1;
+        if k % self.stride == 0 {
+            if self.teacher.trace.t.len() >= MAX_POINTS {
+                self.halve();
+                if k % self.stride != 0 {
+                    return;
+                }
+            }
             self.teacher.trace.t.push(s.t_s);
             self.teacher.trace.x.push(s.x.to_vec());
             if let Some(y) = s.y {
@@ -94,12 +156,30 @@ impl Observer for Recorder {
         }
     }
 
+    fn interval(&mut self, r: &learning::IterationReport, _: &learning::Learner) {
+        if matches!(
+            r.phase,
+            learning::Phase::Tuning | learning::Phase::Converged
+        ) {
+            self.pending_ends.push_back(r.t_end);
+        }
+    }
+
     fn end(&mut self, o: &Outcome) {
         self.teacher.switches.clone_from(&o.teacher_switches);
         self.teacher.first_winner = o.teacher_first_winner;
         self.learner.switches.clone_from(&o.learner_switches);
         self.learner.first_winner = o.learner_first_winner;
     }
+}
+
+/// Keep elements 0, 2, 4, …
+fn every_other<T>(v: &mut Vec<T>) {
+    let mut k = 0;
+    v.retain(|_| {
+        k += 1;
+        (k - 1) % 2 == 0
+    });
 }
 
 /// A progress bar over the seconds of teacher behaviour, on standard error (drawn only on a

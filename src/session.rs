@@ -58,6 +58,7 @@ pub fn output_folder(cfg: &Config, flag: Option<&Path>) -> PathBuf {
 ///     alpha = [0.2, 0.6, 0.8]
 /// "#).unwrap();
 /// let dir = std::env::temp_dir().join("mimic-doc-session");
+/// let _ = std::fs::remove_dir_all(&dir);
 /// let result = mimic::session::run(&cfg, &dir).unwrap();
 /// assert_eq!(result.summary.teacher.observed_order, vec![1, 3, 2]);
 /// ```
@@ -111,7 +112,12 @@ pub fn run_observed(
     let gamma0 = section.map_or_else(Vec::new, |s| s.gamma0(n));
     let (staging, root) = Staging::begin(out)?;
     let mut dir = OutputDir::create(&root)?;
-    let mut recorder = Recorder::new(thin, gamma0.clone());
+    let mut recorder = Recorder::new(
+        thin,
+        gamma0.clone(),
+        teacher.network.couplings().to_vec(),
+        scale,
+    );
     let mut progress = Progress::new(seconds, options.progress && section.is_some());
     let alpha = teacher.network.couplings().to_vec();
     let mut activity = SeriesCsv::create(&dir, Series::Teacher, n, thin)?;

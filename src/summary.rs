@@ -289,20 +289,10 @@ pub fn learned_sections(
             [max_true, min_false]
         })
         .collect();
-    let times = &rec.teacher.trace.t;
-    let err = |g: &Vec<f64>| metrics::max_abs_error(g, alpha);
     let max_gamma_error = metrics::max_abs_error(l.gamma(), alpha);
     // Decay rate from the error at the ends of the tuning periods (model units).
-    let tuning_points: Vec<(f64, f64)> = l
-        .events()
-        .iter()
-        .filter(|r| matches!(r.phase, Phase::Tuning | Phase::Converged))
-        .filter_map(|r| {
-            let k = times.iter().position(|&t| t >= r.t_end * scale)?;
-            Some((r.t_end, err(&rec.gamma[k])))
-        })
-        .collect();
-    let measured_decay_rate = metrics::log_slope(&tuning_points, 1e-11).map(|s| -s);
+    let tuning_points = &rec.tuning_points;
+    let measured_decay_rate = metrics::log_slope(tuning_points, 1e-11).map(|s| -s);
     let lock = metrics::lock_time(
         &outcome.teacher_switches,
         &outcome.learner_switches,
@@ -346,12 +336,8 @@ pub fn learned_sections(
             kappa: l.kappa(),
             measured_decay_rate,
             max_gamma_error,
-            periods_to_1e_3: metrics::settled_from(times, &rec.gamma, |g| err(g) < 1e-3)
-                .map(|t| t / period_s),
-            periods_to_gamma_in_unit_interval: metrics::settled_from(times, &rec.gamma, |g| {
-                g.iter().all(|v| *v > 0.0 && *v < 1.0)
-            })
-            .map(|t| t / period_s),
+            periods_to_1e_3: rec.settled_1e3.since().map(|t| t / period_s),
+            periods_to_gamma_in_unit_interval: rec.settled_unit.since().map(|t| t / period_s),
             periods_to_lock: lock.map(|t| t / period_s),
             phase_lag_s,
         },

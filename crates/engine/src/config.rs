@@ -120,12 +120,32 @@ impl<'a> Source<'a> {
         } else {
             key_at(self.text, offset)
         };
-        let Some(key) = found_key else {
+        let Some(mut key) = found_key else {
             return ConfigError::Syntax {
                 location,
                 message: raw.to_string(),
             };
         };
+        if let Some(field) = raw
+            .strip_prefix("missing field `")
+            .and_then(|r| r.strip_suffix('`'))
+        {
+            return ConfigError::Value {
+                location,
+                key: format!("{key}.{field}"),
+                message: "missing".into(),
+            };
+        }
+        if duplicate && key.starts_with('[') {
+            return ConfigError::Value {
+                location,
+                key: key.trim_matches(|c| c == '[' || c == ']').to_string(),
+                message: "the table is given twice: each table once".into(),
+            };
+        }
+        if duplicate {
+            key = key.replace("..", ".");
+        }
         // `teacher.alpha[2]` takes the hint of `teacher.alpha`.
         let base = key.split('[').next().unwrap_or(&key);
         let hint = hints
@@ -145,8 +165,9 @@ impl<'a> Source<'a> {
         } else if let Some(rest) = raw.strip_prefix("unknown field ") {
             let allowed = rest
                 .split_once("expected one of ")
+                .or_else(|| rest.split_once("expected "))
                 .map_or(String::new(), |(_, a)| {
-                    format!(": allowed {}", a.replace('`', ""))
+                    format!(": allowed {}", a.replace('`', "").replace(" or ", ", "))
                 });
             let table = key
                 .rsplit_once('.')
@@ -283,6 +304,9 @@ fn key_by_text(text: &str, offset: usize) -> Option<String> {
         .rfind('\n')
         .map_or(0, |i| i + 1);
     let line = text[start..].lines().next()?;
+    if line.trim_start().starts_with('[') {
+        return Some(line.trim().to_string()); // a table header given twice
+    }
     let name = line.split('=').next()?.trim();
     if name.is_empty() {
         return None;

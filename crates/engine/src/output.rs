@@ -79,13 +79,27 @@ impl OutputDir {
     }
 }
 
-/// CSV text: a header row and rows of numbers (shortest round-trip formatting, so the same run
-/// gives the same bytes).
+/// A number in its shortest form that reads back to the same `f64`: plain decimal or
+/// exponent notation, whichever is shorter (`0.25`, `1e-4`, `1e-300`, not 300 digits).
+///
+/// ```
+/// use engine::output::number;
+/// assert_eq!((number(0.25), number(1e-4), number(1e-300), number(3.0)), ("0.25".into(), "1e-4".into(), "1e-300".into(), "3".into()));
+/// assert_eq!(number(1e-300).parse::<f64>().unwrap(), 1e-300);
+/// ```
+pub fn number(v: f64) -> String {
+    let plain = format!("{v}");
+    let exp = format!("{v:e}");
+    if exp.len() < plain.len() { exp } else { plain }
+}
+
+/// CSV text: a header row and rows of numbers ([`number`]: shortest round-trip form, so the
+/// same run gives the same bytes).
 pub fn csv(header: &[String], rows: impl Iterator<Item = Vec<f64>>) -> String {
     let mut out = header.join(",");
     out.push('\n');
     for row in rows {
-        let cells: Vec<String> = row.iter().map(|v| format!("{v}")).collect();
+        let cells: Vec<String> = row.iter().map(|&v| number(v)).collect();
         out.push_str(&cells.join(","));
         out.push('\n');
     }
@@ -101,9 +115,9 @@ pub fn csv(header: &[String], rows: impl Iterator<Item = Vec<f64>>) -> String {
 /// let mut out = engine::OutputDir::create(&dir).unwrap();
 /// let mut w = engine::CsvWriter::create(&out, "x.csv", &["t".into(), "x".into()]).unwrap();
 /// w.row(&[0.0, 0.25]);
-/// w.row(&[0.5, 1e-3]);
+/// w.row(&[0.5, 1e-300]);
 /// w.finish(&mut out).unwrap();
-/// assert_eq!(std::fs::read_to_string(dir.join("x.csv")).unwrap(), "t,x\n0,0.25\n0.5,0.001\n");
+/// assert_eq!(std::fs::read_to_string(dir.join("x.csv")).unwrap(), "t,x\n0,0.25\n0.5,1e-300\n");
 /// ```
 #[derive(Debug)]
 pub struct CsvWriter {
@@ -152,7 +166,7 @@ impl CsvWriter {
         }
     }
 
-    /// One row, numbers in their shortest round-trip form (as [`csv`] writes them). A write
+    /// One row, numbers in their shortest round-trip form ([`number`], as [`csv`]). A write
     /// error is kept and reported by [`CsvWriter::finish`].
     pub fn row(&mut self, values: &[f64]) {
         use std::fmt::Write as _;
@@ -162,7 +176,7 @@ impl CsvWriter {
             if k > 0 {
                 line.push(',');
             }
-            let _ = write!(line, "{v}");
+            let _ = write!(line, "{}", number(*v));
         }
         self.write_line(&line);
         self.line = line;

@@ -1,0 +1,263 @@
+//! Fuzzing that runs on a fresh machine (stable Rust, no cargo-fuzz): the shipped configs and a
+//! WAV file, mutated by a seeded generator, fed to the config parser and the WAV reader.
+//! Every case must end in Ok or in a rejection that names its place — never a panic. Cases and
+//! time budget: `MIMIC_FUZZ_CASES` (default 100 000) and `MIMIC_FUZZ_SECONDS` (default 240).
+
+use mimic::config::Config;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+const WEIRD: &[&str] = &[
+    "nan",
+    "inf",
+    "-inf",
+    "-1",
+    "0",
+    "1e308",
+    "-1e308",
+    "5e-324",
+    "1e-300",
+    "18446744073709551615",
+    "-9223372036854775808",
+    "2.5",
+    "\"x\"",
+    "\"\"",
+    "[]",
+    "[[]]",
+    "{}",
+    "true",
+    "[1, 1, 1]",
+    "[nan, 1, 0]",
+    "\"/dev/zero\"",
+    "\"..\"",
+    "[1e9, 1e9, 1e9]",
+    "\"\\u0000\"",
+    "[0.5]",
+];
+const KEYS: &[&str] = &[
+    "epsilon",
+    "time_scale_s",
+    "order",
+    "alpha",
+    "durations_s",
+    "recording",
+    "seed",
+    "gamma0",
+    "initial_order",
+    "observe",
+    "sample_rate_hz",
+    "noise",
+    "periods",
+    "out",
+    "kind",
+    "selection",
+    "arena_m",
+    "start",
+    "learner_start",
+    "walls",
+    "control_rate_hz",
+    "camera_noise_m",
+    "hz",
+    "waveform",
+    "harmonics",
+    "vowel",
+    "formants",
+    "decay_s",
+    "path",
+    "stretch_s",
+    "speed_mps",
+    "radius_m",
+    "turn_rate_deg_s",
+    "gating",
+    "crossfade_s",
+    "wav_format",
+    "body_radius_m",
+];
+
+fn mutate(text: &str, rng: &mut ChaCha8Rng) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    for _ in 0..rng.random_range(1..4) {
+        if lines.is_empty() {
+            lines.push(String::new());
+        }
+        let i = rng.random_range(0..lines.len());
+        match rng.random_range(0..9) {
+            0 => {
+                // A value replaced by something odd.
+                if let Some(eq) = lines[i].find('=') {
+                    let w = WEIRD[rng.random_range(0..WEIRD.len())];
+                    lines[i] = format!("{}= {w}", &lines[i][..eq]);
+                }
+            }
+            1 => {
+                lines.remove(i);
+            }
+            2 => {
+                let l = lines[i].clone();
+                lines.insert(i, l);
+            }
+            3 => {
+                let j = rng.random_range(0..lines.len());
+                lines.swap(i, j);
+            }
+            4 => {
+                let k = KEYS[rng.random_range(0..KEYS.len())];
+                let w = WEIRD[rng.random_range(0..WEIRD.len())];
+                lines.insert(i, format!("{k} = {w}"));
+            }
+            5 => {
+                let cut = rng.random_range(0..=lines[i].len());
+                let mut c = cut;
+                while !lines[i].is_char_boundary(c) {
+                    c -= 1;
+                }
+                lines[i].truncate(c);
+            }
+            6 => {
+                let header = [
+                    "[network]",
+                    "[teacher]",
+                    "[learner]",
+                    "[run]",
+                    "[backend]",
+                    "[[backend.motifs]]",
+                    "[backend.platform]",
+                    "[x]",
+                ];
+                lines.insert(i, header[rng.random_range(0..header.len())].to_string());
+            }
+            7 => {
+                // A number nudged.
+                lines[i] = lines[i]
+                    .replace("0.", &format!("{}.", rng.random_range(0..20)))
+                    .replace(", ", if rng.random_bool(0.5) { ",, " } else { ", -" });
+            }
+            _ => {
+                let junk = ["é", "\u{0}", "\"", "'", "#", "=", "[", "]", "{", "\\"];
+                lines[i].push_str(junk[rng.random_range(0..junk.len())]);
+            }
+        }
+    }
+    lines.join("\n") + "\n"
+}
+
+fn budget() -> (usize, Duration) {
+    let var = |k: &str, d: u64| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    (
+        var("MIMIC_FUZZ_CASES", 100_000) as usize,
+        Duration::from_secs(var("MIMIC_FUZZ_SECONDS", 240)),
+    )
+}
+
+#[test]
+fn mutated_configs_never_panic_and_every_rejection_names_its_place() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs");
+    let mut seeds: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "toml"))
+        .map(|e| std::fs::read_to_string(e.path()).unwrap())
+        .collect();
+    seeds.sort();
+    let (cases, time) = budget();
+    let mut rng = ChaCha8Rng::seed_from_u64(20261215);
+    let start = Instant::now();
+    let (mut ok, mut rejected, mut done, mut planned) = (0usize, 0usize, 0usize, 0usize);
+    // Relative clip paths resolve against the shipped configs' folder.
+    let path = dir.join("fuzz.toml");
+    let shown = path.display().to_string();
+    while done < cases && start.elapsed() < time {
+        let text = mutate(&seeds[done % seeds.len()], &mut rng);
+        let result = catch_unwind(AssertUnwindSafe(|| Config::parse(&path, &text)));
+        let Ok(result) = result else {
+            panic!("case {done} panicked on:\n{text}");
+        };
+        match result {
+            Ok(cfg) => {
+                ok += 1;
+                // Every 20th accepted config also goes through check's plan (heard, built,
+                // calibrated, sized): what run would reject, check must reject as bad input.
+                if ok % 20 == 0 {
+                    planned += 1;
+                    let r = catch_unwind(AssertUnwindSafe(|| mimic::plan::plan(&cfg, false)));
+                    match r {
+                        Err(_) => panic!("case {done}: plan panicked on:\n{text}"),
+                        Ok(Err(e)) => assert_eq!(e.exit_code(), 2, "case {done}: {e}\n{text}"),
+                        Ok(Ok(_)) => {}
+                    }
+                }
+            }
+            Err(e) => {
+                rejected += 1;
+                let msg = e.to_string();
+                assert_eq!(e.exit_code(), 2, "case {done}: {msg}\n{text}");
+                assert!(
+                    msg.starts_with(&shown) || msg.contains("cannot read"),
+                    "case {done}: {msg}\n{text}"
+                );
+                assert!(!msg.contains("Raw"), "an internal type name: {msg}");
+                if std::env::var("MIMIC_FUZZ_SHOW").is_ok() && done % 5000 == 0 {
+                    eprintln!("{msg}");
+                }
+            }
+        }
+        done += 1;
+    }
+    eprintln!(
+        "fuzz configs: {done} cases in {:.1} s: {ok} accepted ({planned} of them planned), {rejected} rejected, 0 panics",
+        start.elapsed().as_secs_f64()
+    );
+    assert!(
+        done >= cases.min(1000),
+        "only {done} cases in the time budget"
+    );
+}
+
+#[test]
+fn mutated_wav_files_never_panic() {
+    use motifs_audio::wav::{Audio, SampleFormat, decode, encode};
+    let tone: Vec<f32> = (0..800).map(|i| (i as f32 * 0.07).sin() * 0.5).collect();
+    let mut seeds = Vec::new();
+    for (rate, format) in [(8000, SampleFormat::Pcm16), (22050, SampleFormat::Float32)] {
+        seeds.push(encode(&Audio::mono(rate, tone.clone()), format).unwrap());
+    }
+    let (cases, time) = budget();
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let start = Instant::now();
+    let mut done = 0;
+    while done < cases / 4 && start.elapsed() < time / 4 {
+        let mut bytes = seeds[done % 2].clone();
+        for _ in 0..rng.random_range(1..6) {
+            if bytes.is_empty() {
+                break;
+            }
+            match rng.random_range(0..3) {
+                0 => {
+                    let i = rng.random_range(0..bytes.len());
+                    bytes[i] = rng.random();
+                }
+                1 => bytes.truncate(rng.random_range(0..bytes.len())),
+                _ => {
+                    // Header fields (sizes, rates, channels) are the interesting bytes.
+                    let i = rng.random_range(0..44.min(bytes.len()));
+                    bytes[i] = [0u8, 1, 2, 255, 0x7f][rng.random_range(0..5)];
+                }
+            }
+        }
+        let r = catch_unwind(|| decode(&bytes, "fuzz.wav").map(|a| a.to_mono().len()));
+        assert!(r.is_ok(), "case {done} panicked");
+        done += 1;
+    }
+    eprintln!(
+        "fuzz wav: {done} cases in {:.1} s, 0 panics",
+        start.elapsed().as_secs_f64()
+    );
+}
