@@ -213,7 +213,10 @@ fn check_epsilon(epsilon: f64) -> Result<()> {
     } else {
         Err(MimicError::Flag {
             flag: "--epsilon",
-            message: format!("{epsilon} is out of range: allowed 0 < epsilon < 0.5"),
+            message: format!(
+                "{} is out of range: allowed 1e-12 ≤ epsilon < 0.5",
+                engine::output::number(epsilon)
+            ),
         })
     }
 }
@@ -225,7 +228,8 @@ fn check_scale(scale: f64) -> Result<()> {
         Err(MimicError::Flag {
             flag: "--time-scale",
             message: format!(
-                "{scale} is out of range: allowed a finite number of seconds per model time unit > 0"
+                "{} is out of range: allowed a finite number of seconds per model time unit > 0",
+                engine::output::number(scale)
             ),
         })
     }
@@ -280,7 +284,24 @@ pub fn durations_value(
     }
     let couplings = Couplings::teacher(alpha.to_vec()).map_err(flag_err("--alpha"))?;
     let net = Network::new(pathway, couplings, epsilon)?;
-    let d = measure_durations(&net, &MeasureOptions::default())?;
+    let d = measure_durations(&net, &MeasureOptions::default()).map_err(|e| match e {
+        wlc::WlcError::NoSwitching { .. } => flag_err("--alpha/--epsilon")(e),
+        other => other.into(),
+    })?;
+    let seconds = d.seconds(time_scale);
+    if let Some(bad) = seconds
+        .iter()
+        .chain([&(d.period * time_scale)])
+        .find(|v| !v.is_finite())
+    {
+        return Err(MimicError::Flag {
+            flag: "--time-scale",
+            message: format!(
+                "{} makes the on-times overflow ({bad} s): allowed a time scale whose period stays finite",
+                engine::output::number(time_scale)
+            ),
+        });
+    }
     Ok(serde_json::json!({
         "order": order,
         "alpha": alpha,
@@ -354,7 +375,9 @@ pub fn calibrate_value(
         &CalibrateOptions::default(),
     )
     .map_err(|e| match e {
-        wlc::WlcError::UnreachableDuration { .. } => flag_err("--durations")(e),
+        wlc::WlcError::UnreachableDuration { .. } | wlc::WlcError::CalibrationFailed { .. } => {
+            flag_err("--durations")(e)
+        }
         other => other.into(),
     })?;
     Ok(serde_json::json!({

@@ -69,8 +69,9 @@ pub fn plan(cfg: &Config, allow_large: bool) -> Result<Plan> {
         return Err(infeasible(
             "run.periods",
             format!(
-                "{} periods of {period_s:.4} s at {rate} Hz are {samples:.2e} samples, past the limit of {MAX_SAMPLES:e}: fewer periods or a lower learner.sample_rate_hz, or --allow-large",
-                cfg.run.periods
+                "{} periods of {} s at {rate} Hz are {samples:.2e} samples, past the limit of {MAX_SAMPLES:e}: fewer periods or a lower learner.sample_rate_hz, or --allow-large",
+                cfg.run.periods,
+                engine::output::number((period_s * 1e4).round() / 1e4)
             ),
         ));
     }

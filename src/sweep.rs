@@ -130,16 +130,32 @@ pub fn check(opts: &SweepOptions) -> Result<()> {
     if let Some(&n) = opts.sizes.iter().find(|&&n| n < 3) {
         return Err(MimicError::Flag {
             flag: "--n",
-            message: format!("{n} is out of range: allowed sizes ≥ 3"),
+            message: format!("{n} is out of range: allowed sizes 3..=2000"),
         });
     }
-    if !(opts.dt > 0.0 && opts.dt <= 1.0) {
+    if !(opts.dt >= 1e-3 && opts.dt <= 1.0) {
         return Err(MimicError::Flag {
             flag: "--dt",
             message: format!(
-                "{} is out of range: allowed 0 < dt ≤ 1 model time units",
-                opts.dt
+                "{} is out of range: allowed 1e-3 ≤ dt ≤ 1 model time units (a smaller step multiplies the work without changing what is learned)",
+                engine::output::number(opts.dt)
             ),
+        });
+    }
+    let teachers = opts.sizes.len() as f64 * opts.count as f64;
+    if !(1..=10_000_000).contains(&opts.count) || teachers > 1e7 {
+        return Err(MimicError::Flag {
+            flag: "--count",
+            message: format!(
+                "{} teachers per size ({teachers:e} in all) is out of range: allowed 1..=10000000 in all",
+                opts.count
+            ),
+        });
+    }
+    if let Some(&n) = opts.sizes.iter().find(|&&n| n > 2000) {
+        return Err(MimicError::Flag {
+            flag: "--n",
+            message: format!("{n} is out of range: allowed sizes 3..=2000"),
         });
     }
     Ok(())

@@ -79,7 +79,15 @@ impl Teacher {
             }
         };
         let network = Network::new(pathway, couplings, cfg.epsilon)?;
-        let durations = measure_durations(&network, &MeasureOptions::default())?;
+        let durations =
+            measure_durations(&network, &MeasureOptions::default()).map_err(|e| match e {
+                wlc::WlcError::NoSwitching { .. } => crate::error::MimicError::Infeasible {
+                    file: cfg.path.clone(),
+                    key: "network.epsilon",
+                    message: format!("{e} (the teacher does not cycle with this ε and α)"),
+                },
+                other => other.into(),
+            })?;
         Ok(Self {
             network,
             time_scale_s,

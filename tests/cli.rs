@@ -281,7 +281,7 @@ fn bad_configs_exit_2_with_file_line_and_key() {
         ),
         (
             "[network]\nepsilon = \"small\"\n[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\n",
-            "bad.toml:2:11: network.epsilon: expected a number (0 < ε < 0.5), got the string \"small\"",
+            "bad.toml:2:11: network.epsilon: expected a number (1e-12 ≤ ε < 0.5), got the string \"small\"",
         ),
         (
             "[teacher]\norder = [1, 2, 3]\nalpha = [0.2, 0.5, 0.3]\nalpha = [0.2, 0.5, 0.3]\n",

@@ -261,3 +261,97 @@ fn mutated_wav_files_never_panic() {
         start.elapsed().as_secs_f64()
     );
 }
+
+#[test]
+fn mutated_command_lines_never_panic_and_name_the_flag() {
+    use clap::Parser;
+    let seeds: [&[&str]; 3] = [
+        &[
+            "mimic",
+            "durations",
+            "--order",
+            "1,3,2",
+            "--alpha",
+            "0.2,0.6,0.8",
+        ],
+        &[
+            "mimic",
+            "calibrate",
+            "--order",
+            "1,3,2",
+            "--durations",
+            "1.0,2.0,3.0",
+        ],
+        &[
+            "mimic",
+            "durations",
+            "--order",
+            "1,2,3,4",
+            "--alpha",
+            "0.3,0.5,0.7,0.4",
+            "--epsilon",
+            "1e-4",
+            "--time-scale",
+            "2",
+        ],
+    ];
+    let odd = [
+        "0",
+        "-1",
+        "nan",
+        "inf",
+        "1e308",
+        "1e-320",
+        "",
+        ",",
+        "1,,2",
+        "0.5",
+        "1,1,2",
+        "99",
+        "x",
+        "1,2",
+        "0.999999,0.5,0.5",
+    ];
+    let (cases, _) = budget();
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let mut done = 0;
+    let start = Instant::now();
+    while done < (cases / 50).max(200) && start.elapsed() < Duration::from_secs(60) {
+        let mut args: Vec<String> = seeds[done % 3].iter().map(|s| s.to_string()).collect();
+        let i = rng.random_range(2..args.len());
+        if !args[i].starts_with("--") {
+            args[i] = odd[rng.random_range(0..odd.len())].to_string();
+        }
+        let Ok(cli) = mimic::cli::Cli::try_parse_from(&args) else {
+            done += 1;
+            continue; // clap's own message, exit 2
+        };
+        let result = catch_unwind(AssertUnwindSafe(|| match cli.command {
+            mimic::cli::Command::Durations {
+                order,
+                alpha,
+                epsilon,
+                time_scale,
+            } => mimic::cli::durations_json(&order, &alpha, epsilon, time_scale).map(|_| ()),
+            mimic::cli::Command::Calibrate {
+                order,
+                durations,
+                epsilon,
+                time_scale,
+            } => mimic::cli::calibrate_json(&order, &durations, epsilon, time_scale).map(|_| ()),
+            _ => Ok(()),
+        }));
+        let Ok(result) = result else {
+            panic!("{args:?} panicked");
+        };
+        if let Err(e) = result {
+            assert_eq!(e.exit_code(), 2, "{args:?}: {e}");
+            assert!(
+                e.to_string().starts_with("--"),
+                "{args:?}: names no flag: {e}"
+            );
+        }
+        done += 1;
+    }
+    eprintln!("fuzz command lines: {done} cases, 0 panics");
+}

@@ -40,7 +40,7 @@ struct RawBackendKind {
 /// What each generic key allows, for the messages of type errors.
 const HINTS: &[(&str, &str)] = &[
     ("network", "[network] with epsilon, time_scale_s"),
-    ("network.epsilon", "0 < ε < 0.5"),
+    ("network.epsilon", "1e-12 ≤ ε < 0.5"),
     ("network.time_scale_s", "seconds per model time unit > 0"),
     (
         "teacher",

@@ -68,7 +68,7 @@ pub(super) fn network(src: &Source<'_>, raw: Option<&RawNetwork>) -> Result<(f64
         &net.epsilon,
         DEFAULT_EPSILON,
         wlc::network::epsilon_ok,
-        "0 < epsilon < 0.5 (the paper's 0 < ε ≪ 1; 1e-6 to 1e-2 in practice)",
+        "1e-12 ≤ epsilon < 0.5 (the paper's 0 < ε ≪ 1; 1e-6 to 1e-2 in practice; below 1e-12 a switch takes longer than ln(1/ε) ≈ 28 time units each)",
     )?;
     let scale = match &net.time_scale_s {
         None => None,

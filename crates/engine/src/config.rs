@@ -103,7 +103,7 @@ impl<'a> Source<'a> {
     }
 
     /// A parser error, located and worded for a person: the dotted key it is at, what was
-    /// expected and what was found (`network.epsilon: expected a number (0 < ε < 0.5), got the
+    /// expected and what was found (`network.epsilon: expected a number (1e-12 ≤ ε < 0.5), got the
     /// string "small"`), no internal type names. `hints` gives the allowed values of keys.
     pub fn syntax(&self, e: &toml::de::Error) -> ConfigError {
         self.syntax_with(e, &[])
@@ -217,7 +217,10 @@ impl<'a> Source<'a> {
                     self.error(
                         s.span(),
                         key,
-                        format!("{x} is out of range: allowed {allowed}"),
+                        format!(
+                            "{} is out of range: allowed {allowed}",
+                            crate::output::number(x)
+                        ),
                     )
                 }
             }
@@ -252,7 +255,10 @@ impl<'a> Source<'a> {
                 return self.error(
                     v.span(),
                     format!("{key}[{j}]"),
-                    format!("{} is out of range: allowed {allowed}", v.get_ref()),
+                    format!(
+                        "{} is out of range: allowed {allowed}",
+                        crate::output::number(*v.get_ref())
+                    ),
                 );
             }
         }

@@ -428,14 +428,18 @@ fn jacobian_of(rho: &Mat<f64>, x: &[f64]) -> Mat<f64> {
     })
 }
 
-/// Whether ε is one a network takes: 0 < ε < 0.5 (the paper's 0 < ε ≪ 1). The one place
+/// The smallest ε a network takes.
+pub const MIN_EPSILON: f64 = 1e-12;
+
+/// Whether ε is one a network takes: 1e-12 ≤ ε < 0.5 (the paper's 0 < ε ≪ 1; below 1e-12 the
+/// saddle passages, ~ln(1/ε) each, make periods of thousands of time units). The one place
 /// this rule is written; configs and flags ask here.
 ///
 /// ```
 /// assert!(wlc::network::epsilon_ok(1e-4) && !wlc::network::epsilon_ok(0.5) && !wlc::network::epsilon_ok(f64::NAN));
 /// ```
 pub fn epsilon_ok(epsilon: f64) -> bool {
-    epsilon > 0.0 && epsilon < 0.5
+    (MIN_EPSILON..0.5).contains(&epsilon)
 }
 
 /// [`epsilon_ok`] as a result.
@@ -449,7 +453,7 @@ pub fn check_epsilon(epsilon: f64) -> Result<()> {
         Err(WlcError::ParameterOutOfRange {
             what: "epsilon",
             value: epsilon,
-            allowed: "0 < epsilon < 0.5 (paper: 0 < ε ≪ 1)",
+            allowed: "1e-12 ≤ epsilon < 0.5 (paper: 0 < ε ≪ 1)",
         })
     }
 }
