@@ -40,20 +40,31 @@ pub fn plan(cfg: &Config, allow_large: bool) -> Result<Plan> {
             format!("the teacher's period is {period_s} s: allowed a finite period > 0"),
         ));
     }
+    // The learner must see each period at least twice; the outputs at least once a period.
     let intervals = [
-        cfg.learner
-            .as_ref()
-            .map(|l| ("learner.sample_rate_hz", l.sample_rate_hz)),
-        Some(("run.sample_rate_hz", cfg.run.sample_rate_hz)),
+        cfg.learner.as_ref().map(|l| {
+            (
+                "learner.sample_rate_hz",
+                l.sample_rate_hz,
+                2.0,
+                "two sample intervals",
+            )
+        }),
+        Some((
+            "run.sample_rate_hz",
+            cfg.run.sample_rate_hz,
+            1.0,
+            "one sample interval",
+        )),
     ];
-    for (key, rate) in intervals.into_iter().flatten() {
-        if period_s < 2.0 / rate {
+    for (key, rate, samples, words) in intervals.into_iter().flatten() {
+        if period_s < samples / rate {
             return Err(infeasible(
                 key,
                 format!(
-                    "the teacher's period {period_s:.3e} s is shorter than two sample intervals ({:.3e} s at {rate} Hz): raise the rate to at least {:.3e} Hz or lengthen the period (network.time_scale_s, teacher.durations_s)",
+                    "the teacher's period {period_s:.3e} s is shorter than {words} ({:.3e} s at {rate} Hz): raise the rate to at least {:.3e} Hz or lengthen the period (network.time_scale_s, teacher.durations_s)",
                     1.0 / rate,
-                    2.0 / period_s
+                    samples / period_s
                 ),
             ));
         }

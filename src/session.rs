@@ -228,9 +228,15 @@ pub fn run_observed(
     })
 }
 
+/// S2 reports a run's learner keeps (its S1 reports are all kept).
+pub const KEPT_TUNING_REPORTS: usize = 1000;
+
 /// The learner of a config: ε, γ0 and σ0.
 fn learner(cfg: &Config, section: &LearnerSection, gamma0: Vec<f64>) -> Result<Learner> {
     let mut lc = LearnerConfig::new(cfg.epsilon, gamma0);
+    // S2 reports are summarised as they pass (the recorder); the log keeps the latest only, so
+    // a run of many periods stays in constant memory.
+    lc.kept_tuning_reports = Some(KEPT_TUNING_REPORTS);
     lc.initial_order = section
         .initial_order
         .as_ref()

@@ -35,6 +35,13 @@ fi
 cfg="$work/from-sox.toml"
 sed "s|^recording = .*|recording = \"$work/recording.wav\"|" configs/audio-from-recording.toml > "$cfg"
 cargo run --quiet -- run "$cfg" --out "$work/out" --quiet
+# The same recording against a table that lacks motif 6: refused, never learned as a rhythm.
+five="$work/five.toml"
+awk '/^\[\[backend.motifs\]\]/{k++} k<6' "$cfg" > "$five"
+if msg=$(cargo run --quiet -- check "$five" 2>&1); then
+  echo "a recording with a sound missing from the motif table was accepted"; exit 1
+fi
+echo "$msg" | grep -q "matches none of the 5 motifs" || { echo "unexpected: $msg"; exit 1; }
 python3 - "$work/out/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))

@@ -52,7 +52,7 @@ fn main() {
             )
             .own_network(false)
             .observer(&mut reports)
-            .stop_when(|l, _| (l.events().len() > n).then_some(StopReason::PeriodsDone))
+            .stop_when(|l, _| (l.intervals() > n).then_some(StopReason::PeriodsDone))
             .run()
             .unwrap();
         let reports = reports.0;

@@ -132,7 +132,7 @@ pub fn watch(
     .own_network(false)
     .observer(&mut margins)
     .stop_when(|l, s| {
-        if l.events().len() > max_periods {
+        if l.intervals() > max_periods {
             return Some(StopReason::PeriodsDone);
         }
         let learned = matches!(l.phase(), Phase::Tuning | Phase::Converged)

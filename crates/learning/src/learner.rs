@@ -32,6 +32,7 @@ pub enum Phase {
 /// | `criterion` | [`EdgeCriterion::default`] | true-edge test |
 /// | `switch_margin` | 0.05 | hysteresis of the onset detector |
 /// | `converged_tol` | 1e-4 | max \|γ_j − α̂_j\| that counts as converged |
+/// | `kept_tuning_reports` | unbounded | S2 reports kept in [`Learner::events`] (the latest); S1's are all kept |
 ///
 /// The learner's own network y(t) (its behaviour) is not part of the learner: the run engine
 /// integrates it from [`Learner::sigma`] and [`Learner::gamma`].
@@ -49,6 +50,9 @@ pub struct LearnerConfig {
     pub switch_margin: f64,
     /// Convergence tolerance on γ.
     pub converged_tol: f64,
+    /// How many S2 (tuning) reports the event log keeps, the latest; `None` keeps all. A run
+    /// of many periods keeps memory bounded with a bound here.
+    pub kept_tuning_reports: Option<usize>,
 }
 
 impl LearnerConfig {
@@ -61,6 +65,7 @@ impl LearnerConfig {
             criterion: EdgeCriterion::default(),
             switch_margin: 0.05,
             converged_tol: 1e-4,
+            kept_tuning_reports: None,
         }
     }
 }
@@ -119,6 +124,7 @@ pub struct Learner {
     regression: EdgeRegression,
     onsets: OnsetDetector,
     events: Vec<IterationReport>,
+    intervals: usize,
     interval_start: f64,
     kappa: Option<f64>,
     last_fits: Option<Vec<EdgeFit>>,
@@ -168,6 +174,7 @@ impl Learner {
             wiring,
             confirmed: vec![false; n],
             events: Vec::new(),
+            intervals: 0,
             interval_start: 0.0,
             kappa: None,
             last_fits: None,
@@ -252,9 +259,15 @@ impl Learner {
         self.iterations
     }
 
-    /// The event log: one report per finished interval.
+    /// The event log: one report per finished interval (S2's bounded by
+    /// `kept_tuning_reports`, the latest kept).
     pub fn events(&self) -> &[IterationReport] {
         &self.events
+    }
+
+    /// Intervals finished so far (whether or not their reports are still kept).
+    pub fn intervals(&self) -> usize {
+        self.intervals
     }
 
     /// ε of the learner's network.
@@ -379,7 +392,16 @@ impl Learner {
             }
         };
         self.last_fits = Some(fits);
+        self.intervals += 1;
         self.events.push(report.clone());
+        if let Some(keep) = self.config.kept_tuning_reports {
+            let tuning = |r: &IterationReport| matches!(r.phase, Phase::Tuning | Phase::Converged);
+            if self.events.iter().filter(|r| tuning(r)).count() > keep
+                && let Some(first) = self.events.iter().position(tuning)
+            {
+                self.events.remove(first);
+            }
+        }
         self.interval_start = t;
         self.regression.start(&gamma);
         Some(report)

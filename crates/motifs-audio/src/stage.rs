@@ -75,6 +75,7 @@ fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
         other => other.to_string(),
     })?;
     let n = cfg.sounds.len();
+    unheard_sound(&wav, &trace, n).map_err(|why| format!("{}: {why}", file.display()))?;
     let segs = segments(&trace, 0.1, 0.03);
     let Some((order0, durations)) = rhythm(&segs, n) else {
         let heard: Vec<String> = segs
@@ -128,6 +129,50 @@ fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
         why,
         sample_rate_hz: wav.sample_rate,
     })
+}
+
+/// Refuse a recording in which loud stretches match none of the motifs: a motif missing from
+/// the table would otherwise be merged into its neighbours and learned as a wrong rhythm.
+/// A frame is loud above a quarter of the recording's 95th-percentile RMS, and unheard when no
+/// motif reaches 0.1 (the segmentation's floor); 0.1 s of such frames in a row is refused.
+fn unheard_sound(
+    wav: &crate::wav::Audio,
+    trace: &wlc::ActivityTrace,
+    n: usize,
+) -> Result<(), String> {
+    let mono = wav.to_mono();
+    let rate = wav.sample_rate as f64;
+    let (len, hop) = (
+        (crate::listen::FRAME_S * rate).round() as usize,
+        ((crate::listen::HOP_S * rate).round() as usize).max(1),
+    );
+    let rms: Vec<f64> = (0..trace.x.len())
+        .map(|k| {
+            let frame = &mono[(k * hop).min(mono.len())..(k * hop + len).min(mono.len())];
+            (frame.iter().map(|v| (*v as f64).powi(2)).sum::<f64>() / frame.len().max(1) as f64)
+                .sqrt()
+        })
+        .collect();
+    let mut sorted = rms.clone();
+    sorted.sort_by(f64::total_cmp);
+    let loud = 0.25 * sorted.get(sorted.len() * 95 / 100).copied().unwrap_or(0.0);
+    let frames_needed = (0.1 / crate::listen::HOP_S).round() as usize;
+    let mut run = 0;
+    for (k, x) in trace.x.iter().enumerate() {
+        let heard = x.iter().fold(0.0f64, |m, v| m.max(*v));
+        if rms[k] > loud && loud > 0.0 && heard < 0.1 {
+            run += 1;
+            if run >= frames_needed {
+                let at = trace.t[k + 1 - run];
+                return Err(format!(
+                    "loud sound from {at:.2} s on matches none of the {n} motifs: a motif missing from [[backend.motifs]], or another sound? (each motif's sound must be listed)"
+                ));
+            }
+        } else {
+            run = 0;
+        }
+    }
+    Ok(())
 }
 
 /// The synthesisers of a run: the teacher's and, with a learner, the learner's.
