@@ -199,7 +199,7 @@ impl Progress {
         };
         bar.set_style(
             indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} s of teacher behaviour  {elapsed_precise}",
+                "{bar:40} {pos}/{len} s of teacher behaviour  {elapsed_precise} (eta {eta})",
             )
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
