@@ -36,6 +36,7 @@ pub mod playback;
 pub mod recorder;
 pub mod registry;
 pub mod report;
+pub mod rhythm;
 pub mod session;
 pub mod staging;
 pub mod summary;
