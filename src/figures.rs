@@ -3,26 +3,60 @@
 use crate::recorder::Recording;
 use engine::plot::{Chart, Interval, Series, color, figure};
 
+/// Stripe segments drawn at most: a picture is ~1000 pixels wide, so a long run's switches are
+/// gathered into this many equal slots, each coloured by the neuron on longest in it (the
+/// stripe, and the picture, stay the same size however many periods ran).
+pub const MAX_STRIPE: usize = 4000;
+
 /// Winner intervals of a recording as coloured stripe segments (paper Fig. 2B, bottom).
 pub fn stripe(rec: &Recording, n: usize, end_s: f64) -> Vec<Interval> {
-    let mut out = Vec::new();
+    let mut runs = Vec::with_capacity(rec.switches.len().min(MAX_STRIPE) + 1);
     let mut start = 0.0;
     let mut winner = rec.first_winner;
     for s in &rec.switches {
-        out.push(Interval {
-            start,
-            end: s.t,
-            color: color(winner, n),
-        });
+        runs.push((start, s.t, winner));
         start = s.t;
         winner = s.to;
     }
-    out.push(Interval {
-        start,
-        end: end_s,
-        color: color(winner, n),
-    });
-    out
+    runs.push((start, end_s, winner));
+    if runs.len() > MAX_STRIPE && end_s > 0.0 {
+        runs = gather(&runs, n, end_s);
+    }
+    runs.into_iter()
+        .map(|(start, end, w)| Interval {
+            start,
+            end,
+            color: color(w, n),
+        })
+        .collect()
+}
+
+/// [`MAX_STRIPE`] equal slots, each the neuron on longest within it.
+fn gather(runs: &[(f64, f64, usize)], n: usize, end_s: f64) -> Vec<(f64, f64, usize)> {
+    let width = end_s / MAX_STRIPE as f64;
+    let mut time_on = vec![vec![0.0f64; n.max(1)]; MAX_STRIPE];
+    for &(a, b, w) in runs {
+        let (mut t, stop) = (a.max(0.0), b.min(end_s));
+        while t < stop {
+            let slot = ((t / width) as usize).min(MAX_STRIPE - 1);
+            let slot_end = ((slot + 1) as f64 * width).min(stop);
+            time_on[slot][w.min(n.max(1) - 1)] += slot_end - t;
+            if slot_end <= t {
+                break;
+            }
+            t = slot_end;
+        }
+    }
+    time_on
+        .iter()
+        .enumerate()
+        .map(|(k, on)| {
+            let w = (0..on.len())
+                .max_by(|&a, &b| on[a].total_cmp(&on[b]))
+                .unwrap_or(0);
+            (k as f64 * width, (k + 1) as f64 * width, w)
+        })
+        .collect()
 }
 
 /// An activity chart: each neuron's x(t) with the stripe of active intervals.
