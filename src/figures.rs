@@ -307,3 +307,36 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
     }
     lines
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use wlc::Switch;
+
+    /// 20 000 switches: neuron 1 on 0.7 s and neuron 2 on 0.3 s of every second. The stripe
+    /// keeps 4000 slots, each of neuron 1, the one on longest.
+    #[test]
+    fn a_long_run_stripe_is_gathered_by_the_longest_neuron() {
+        let mut rec = Recording::default();
+        for k in 0..10_000 {
+            let t = k as f64;
+            rec.switches.push(Switch {
+                t: t + 0.7,
+                from: 0,
+                to: 1,
+            });
+            rec.switches.push(Switch {
+                t: t + 1.0,
+                from: 1,
+                to: 0,
+            });
+        }
+        let s = stripe(&rec, 2, 10_000.0);
+        assert_eq!(s.len(), MAX_STRIPE);
+        assert!(s.iter().all(|i| i.color == color(0, 2)));
+        assert_eq!((s[0].start, s[MAX_STRIPE - 1].end), (0.0, 10_000.0));
+        // A short run keeps every interval.
+        rec.switches.truncate(10);
+        assert_eq!(stripe(&rec, 2, 10.0).len(), 11);
+    }
+}
