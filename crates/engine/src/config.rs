@@ -495,6 +495,31 @@ impl BackendTable<'_> {
         Ok(())
     }
 
+    /// The `[[backend.motifs]]` table, which must be there with one entry per motif of the
+    /// teacher; `who` names the backend in the message ("a robot", "audio").
+    ///
+    /// # Errors
+    /// A missing table (located at `whole`), or one of another length.
+    pub fn motif_table<'t, T>(
+        &self,
+        list: &'t Option<Spanned<Vec<T>>>,
+        whole: Range<usize>,
+        who: &str,
+    ) -> Result<&'t [T]> {
+        let Some(list) = list else {
+            return self.source.error(
+                whole,
+                "backend.motifs",
+                format!(
+                    "missing: {who} needs one [[backend.motifs]] entry per motif ({})",
+                    self.motifs.unwrap_or(0)
+                ),
+            );
+        };
+        self.check_motif_count("backend.motifs", list.span(), list.get_ref().len())?;
+        Ok(list.get_ref())
+    }
+
     /// The motif table's length must be the teacher's motif count.
     ///
     /// # Errors

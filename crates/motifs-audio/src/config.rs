@@ -162,20 +162,10 @@ impl AudioConfig {
             "float32" => SampleFormat::Float32,
             _ => SampleFormat::Pcm16,
         };
-        let Some(list) = &b.motifs else {
-            return src.error(
-                raw.span(),
-                "backend.motifs",
-                format!(
-                    "missing: audio needs one [[backend.motifs]] entry per motif ({})",
-                    table.motifs.unwrap_or(0)
-                ),
-            );
-        };
-        table.check_motif_count("backend.motifs", list.span(), list.get_ref().len())?;
-        let mut sounds = Vec::new();
-        let mut kinds = Vec::new();
-        for (j, m) in list.get_ref().iter().enumerate() {
+        let list = table.motif_table(&b.motifs, raw.span(), "audio")?;
+        let mut sounds = Vec::with_capacity(list.len());
+        let mut kinds = Vec::with_capacity(list.len());
+        for (j, m) in list.iter().enumerate() {
             sounds.push(sound(&src, j, m, 0.5 * rate)?);
             kinds.push(m.get_ref().kind.get_ref().clone());
         }

@@ -169,20 +169,10 @@ impl RobotConfig {
         let b = raw.get_ref();
         let pos = |v: f64| v > 0.0 && v.is_finite();
         let platform = platform(table, b.platform.as_ref())?;
-        let Some(list) = &b.motifs else {
-            return src.error(
-                raw.span(),
-                "backend.motifs",
-                format!(
-                    "missing: a robot needs one [[backend.motifs]] entry per motif ({})",
-                    table.motifs.unwrap_or(0)
-                ),
-            );
-        };
-        table.check_motif_count("backend.motifs", list.span(), list.get_ref().len())?;
-        let mut motifs = Vec::with_capacity(list.get_ref().len());
-        let mut kinds = Vec::with_capacity(list.get_ref().len());
-        for (j, m) in list.get_ref().iter().enumerate() {
+        let list = table.motif_table(&b.motifs, raw.span(), "a robot")?;
+        let mut motifs = Vec::with_capacity(list.len());
+        let mut kinds = Vec::with_capacity(list.len());
+        for (j, m) in list.iter().enumerate() {
             motifs.push(motif(table, j, m, &platform)?);
             kinds.push(m.get_ref().kind.get_ref().clone());
         }
