@@ -1,8 +1,13 @@
-//! `report.html`: one self-contained page with a run's pictures and numbers.
+//! `report.html`: one self-contained page with a run's pictures, their captions and its
+//! numbers. Pictures are embedded as `data:` images so that the page travels alone and a
+//! picture that does not parse shows as broken rather than vanishing.
 
-use crate::summary::Summary;
+use crate::summary::{Summary, order_text};
 use engine::plot::escape;
 use std::fmt::Write;
+
+/// The paper this workspace implements, as the report and the README cite it.
+pub const PAPER: &str = "C. Calvo Tapia, I. Y. Tyukin and V. A. Makarov, \"Fast social-like learning of complex behaviors based on motor motifs\", Phys. Rev. E 97, 052308 (2018), doi:10.1103/PhysRevE.97.052308";
 
 fn row(out: &mut String, key: &str, value: String) {
     let _ = write!(
@@ -20,7 +25,38 @@ fn list(v: &[f64], digits: usize) -> String {
         .join(", ")
 }
 
-/// The page: the key numbers of `summary` and every SVG picture inline.
+fn or_dash<T>(v: Option<T>, show: impl Fn(T) -> String) -> String {
+    v.map_or_else(|| "—".to_string(), show)
+}
+
+/// A number in plain text: 4 significant digits, scientific only when very large or small.
+fn number(v: f64) -> String {
+    if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
+        format!("{v:.3e}")
+    } else {
+        format!("{:.4}", v)
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_string()
+    }
+}
+
+/// What a picture shows, in the words of the paper's captions (`None` for a backend's own).
+pub fn caption(file: &str) -> Option<&'static str> {
+    Some(match file {
+        "activity.svg" => "Teacher activity x(t), like the paper's Fig. 2B. A: the whole run; B: its last full period. Each neuron switches between on and off; the stripe under each panel shows which neuron is on, labelled T_j where the interval is wide enough.",
+        "network.svg" => "The teacher's network, like the paper's Fig. 2A: every pair of neurons inhibits each other with strength 2 (grey); the red arrows are the pathway j → σ(j), labelled with the coupling α_j that sets how long neuron j stays on.",
+        "durations.svg" => "On-time T against the coupling α for this run's ε (the paper's Fig. 2C): the curve is a network with every α_j = α (as `mimic durations` measures it); the dots are this teacher's neurons (α_j, T_j), which also depend a little on their neighbours. Numbers: durations.csv.",
+        "learning.svg" => "Learning of the temporal pattern, like the paper's Fig. 3. A: the learner's couplings γ(t) (solid) converge to the teacher's α (dashed), over the whole range γ takes while rewiring. B: the errors ‖γ − α‖₂ (the paper's Definition 2) and max_j |γ_j − α_j| on a log scale, with the slope −κ of Theorem 1. C, D: teacher and learner activity; the learner's y may leave [0, 1] while its couplings are far from α.",
+        "graph.svg" => "Learning of the teacher's graph, like the paper's Fig. 4. First panel: every possible connection and the number of possible orders (n − 1)!. Then one panel per rewiring iteration: red arrows newly found connections, light red ones found before, grey dashed wrong ones; under each, the learner's wiring as its cycles.",
+        "paths.svg" => "Teacher (A) and learner (B) paths in the arena at the same scale, like the paper's Fig. 5A–B; colour is the motif being driven, brightness grows with time. C: the curvature distance D(t) between them (paper eq. 26).",
+        "curvature.svg" => "The inset of the paper's Fig. 5C: the learner's path curvature (blue) with the teacher's superimposed (orange) in three windows, shifted by the lag D(t) picks; they coincide more as the learner learns. Numbers: curvature.csv.",
+        "spectrogram.svg" => "Teacher (A) and learner (B) sound as log-frequency spectrograms, with the motifs heard in them as a stripe underneath.",
+        _ => return None,
+    })
+}
+
+/// The page: the key numbers of `summary`, every picture with its caption, the paper cited.
 pub fn report_html(summary: &Summary, pictures: &[(String, String)]) -> String {
     let mut t = String::new();
     let s = summary;
@@ -29,28 +65,26 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)]) -> String {
         &mut t,
         "motifs, ε, time scale",
         format!(
-            "{}, {:e}, {:.4} s per model unit",
-            s.network.n, s.network.epsilon, s.network.time_scale_s
+            "{}, {}, {} s per model unit",
+            s.network.n,
+            number(s.network.epsilon),
+            number(s.network.time_scale_s)
         ),
     );
-    row(&mut t, "teacher order", format!("{:?}", s.teacher.order));
+    row(&mut t, "teacher order", order_text(&s.teacher.order));
     row(
         &mut t,
         "teacher durations (s)",
         list(&s.teacher.durations_s, 4),
     );
-    row(
-        &mut t,
-        "teacher period (s)",
-        format!("{:.4}", s.teacher.period_s),
-    );
+    row(&mut t, "teacher period (s)", number(s.teacher.period_s));
     if let (Some(l), Some(r), Some(tm)) = (&s.learner, &s.rewiring, &s.timing) {
         row(
             &mut t,
             "learner order",
             format!(
-                "{:?} ({})",
-                l.order,
+                "{} ({})",
+                order_text(&l.order),
                 if r.converged {
                     "the teacher's"
                 } else {
@@ -60,35 +94,50 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)]) -> String {
         );
         row(
             &mut t,
-            "rewiring iterations (bound n−1)",
-            format!("{:?} ({})", r.iterations, r.bound),
+            "rewiring iterations (bound n − 1)",
+            format!(
+                "{} (bound {})",
+                or_dash(r.iterations, |k| k.to_string()),
+                r.bound
+            ),
         );
+        let found: Vec<String> = r.edges_found.iter().map(|e| e.len().to_string()).collect();
         row(
             &mut t,
             "edges found per iteration",
-            format!("{:?}", r.edges_found),
+            if found.is_empty() {
+                "none needed".into()
+            } else {
+                found.join(", ")
+            },
         );
         row(
             &mut t,
             "learner durations (s)",
-            l.durations_s.as_ref().map_or("—".into(), |d| list(d, 4)),
+            or_dash(l.durations_s.as_ref(), |d| list(d, 4)),
         );
         row(
             &mut t,
-            "duration errors",
-            l.duration_errors
-                .as_ref()
-                .map_or("—".into(), |d| list(d, 6)),
+            "duration errors (relative)",
+            or_dash(l.duration_errors.as_ref(), |d| list(d, 6)),
         );
         row(
             &mut t,
-            "κ (per model unit), measured decay",
-            format!("{:?}, {:?}", tm.kappa, tm.measured_decay_rate),
+            "κ and measured decay rate (per model unit)",
+            format!(
+                "{}, {}",
+                or_dash(tm.kappa, number),
+                or_dash(tm.measured_decay_rate, number)
+            ),
         );
         row(
             &mut t,
-            "max |γ − α|, periods to 1e-3",
-            format!("{:.3e}, {:?}", tm.max_gamma_error, tm.periods_to_1e_3),
+            "max |γ − α| at the end; periods until < 1e-3",
+            format!(
+                "{}; {}",
+                number(tm.max_gamma_error),
+                or_dash(tm.periods_to_1e_3, number)
+            ),
         );
     }
     for (label, value) in &s.backend_report {
@@ -98,17 +147,76 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)]) -> String {
         row(&mut t, "recording", format!("{} — {}", r.file, r.why));
     }
     let mut html = format!(
-        "<!doctype html><html><head><meta charset=\"utf-8\"><title>mimic: {}</title><style>body{{font-family:sans-serif;max-width:1150px;margin:2em auto;color:#222}}table{{border-collapse:collapse}}th,td{{text-align:left;padding:4px 10px;border-bottom:1px solid #ddd;vertical-align:top}}th{{width:18em}}figure{{margin:2em 0}}svg{{max-width:100%;height:auto}}</style></head><body><h1>mimic run: {}</h1><table>{t}</table>",
+        "<!doctype html><html><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width\"><title>mimic: {}</title><style>body{{font-family:sans-serif;max-width:1150px;margin:2em auto;padding:0 1em;color:#222}}table{{border-collapse:collapse;width:100%;table-layout:fixed}}th,td{{text-align:left;padding:4px 10px;border-bottom:1px solid #ddd;vertical-align:top;overflow-wrap:anywhere}}th{{width:18em}}figure{{margin:2em 0}}figure img{{max-width:100%;height:auto;display:block}}figcaption{{margin-top:.5em;color:#444}}</style></head><body><h1>mimic run: {}</h1><table>{t}</table>",
         escape(&s.config.path),
         escape(&s.config.path)
     );
     for (name, svg) in pictures {
+        let text = caption(name).unwrap_or("");
         let _ = write!(
             html,
-            "<figure>{svg}<figcaption>{}</figcaption></figure>",
-            escape(name)
+            "<figure><img src=\"data:image/svg+xml;base64,{}\" alt=\"{}\"><figcaption><b>{}</b>{}{}</figcaption></figure>",
+            base64(svg.as_bytes()),
+            escape(name),
+            escape(name),
+            if text.is_empty() { "" } else { ". " },
+            escape(text)
         );
     }
-    html.push_str("<p>Numbers in full: summary.json; data: the CSV and WAV files beside this page.</p></body></html>\n");
+    let _ = write!(
+        html,
+        "<p>Numbers in full: summary.json; data: the CSV and WAV files beside this page.</p><p>The method: {}.</p></body></html>\n",
+        escape(PAPER)
+    );
     html
+}
+
+/// Standard base64 with padding (RFC 4648).
+fn base64(bytes: &[u8]) -> String {
+    const TABLE: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [
+            chunk[0],
+            chunk.get(1).copied().unwrap_or(0),
+            chunk.get(2).copied().unwrap_or(0),
+        ];
+        let v = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for k in 0..4 {
+            if k <= chunk.len() {
+                out.push(TABLE[((v >> (18 - 6 * k)) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_matches_the_rfc_vectors() {
+        for (plain, coded) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(plain.as_bytes()), coded);
+        }
+    }
+
+    #[test]
+    fn numbers_read_as_numbers() {
+        assert_eq!(number(0.004971234), "4.971e-3");
+        assert_eq!(number(5.0), "5");
+        assert_eq!(number(12.25), "12.25");
+        assert_eq!(or_dash(None::<f64>, number), "—");
+    }
 }

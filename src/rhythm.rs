@@ -213,3 +213,26 @@ pub fn calibrate_value(
         "simulations": c.simulations,
     }))
 }
+
+/// On-time against the coupling for a network of `n` neurons with every α_j = α, at 19
+/// values α = 0.05 … 0.95 (paper Fig. 2C): `(α, T)` pairs, T in seconds at `time_scale`.
+/// Values at which the network does not switch are left out.
+///
+/// ```
+/// let curve = mimic::rhythm::on_time_curve(3, 1e-4, 1.0);
+/// assert_eq!(curve.len(), 19);
+/// // The on-time grows with α: the successor escapes the saddle at rate 1 − α.
+/// assert!(curve.windows(2).all(|w| w[1].1 > w[0].1));
+/// ```
+pub fn on_time_curve(n: usize, epsilon: f64, time_scale: f64) -> Vec<(f64, f64)> {
+    (1..20)
+        .filter_map(|k| {
+            let a = 0.05 * k as f64;
+            let pathway = Pathway::ascending(n).ok()?;
+            let net = Network::new(pathway, Couplings::teacher(vec![a; n]).ok()?, epsilon).ok()?;
+            let d = measure_durations(&net, &MeasureOptions::default()).ok()?;
+            let mean = d.on_time.iter().sum::<f64>() / n as f64;
+            Some((a, mean * time_scale))
+        })
+        .collect()
+}

@@ -4,12 +4,12 @@
 
 use crate::config::{Config, LearnerSection, Prepared};
 use crate::error::Result;
-use crate::figures;
+use crate::figures::{self, TimeUnit};
 use crate::recorder::{Progress, Recorder, Series, SeriesCsv};
 use crate::staging::Staging;
 use crate::summary::{
     ConfigEcho, NetworkSummary, RecordingSummary, Summary, TeacherSummary, TimingSummary,
-    learned_sections,
+    learned_sections, order_text,
 };
 use crate::teacher::Teacher;
 use engine::plugin::{Listening, RunFacts, StageSetup};
@@ -199,11 +199,7 @@ pub fn run_observed(
         }
     }
     activity.finish(&mut dir)?;
-    let title = format!("teacher activity: order {:?}", prepared.teacher.order);
-    dir.write(
-        "activity.svg",
-        figures::activity_svg(&recorder.teacher, n, &title).as_bytes(),
-    )?;
+    outputs.write_network_figures(&mut dir, time_unit(cfg, &prepared))?;
     summary.files = dir.written().to_vec();
     summary.files.push("summary.json".into());
     summary.files.push("report.html".into());
@@ -226,6 +222,23 @@ pub fn run_observed(
         summary,
         out: out.to_path_buf(),
     })
+}
+
+/// Seconds, unless the config fixes no time in seconds at all: no `time_scale_s`, no
+/// `durations_s`, no backend and no recording (then the run is in the network's own units).
+fn time_unit(cfg: &Config, prepared: &Prepared) -> TimeUnit {
+    let model = cfg.time_scale_s.is_none()
+        && matches!(
+            prepared.teacher.rhythm,
+            crate::config::TeacherRhythm::Alpha(_)
+        )
+        && cfg.backend.is_none()
+        && prepared.heard.is_none();
+    if model {
+        TimeUnit::Model
+    } else {
+        TimeUnit::Seconds
+    }
 }
 
 /// S2 reports a run's learner keeps (its S1 reports are all kept).
@@ -268,6 +281,7 @@ impl Outputs<'_> {
                 n: teacher.network.len(),
                 epsilon: cfg.epsilon,
                 time_scale_s: teacher.time_scale_s,
+                time_unit: time_unit(cfg, self.prepared).short().to_string(),
                 integrator: format!(
                     "{} in ln x, {:?}",
                     wlc::Method::default().name(),
@@ -300,6 +314,39 @@ impl Outputs<'_> {
         }
     }
 
+    /// `activity.svg` (paper Fig. 2B), `network.svg` (Fig. 2A), `durations.svg` and
+    /// `durations.csv` (on-time against α, Fig. 2C).
+    fn write_network_figures(&self, dir: &mut OutputDir, unit: TimeUnit) -> Result<()> {
+        let (teacher, order) = (self.teacher, &self.prepared.teacher.order);
+        let n = teacher.network.len();
+        let title = format!("teacher activity: order {}", order_text(order));
+        dir.write(
+            "activity.svg",
+            figures::activity_svg(&self.recorder.teacher, n, &title, unit).as_bytes(),
+        )?;
+        let alpha = teacher.network.couplings();
+        dir.write("network.svg", figures::network_svg(order, alpha).as_bytes())?;
+        let curve = crate::rhythm::on_time_curve(n, self.cfg.epsilon, teacher.time_scale_s);
+        let neurons: Vec<(f64, f64)> = alpha
+            .iter()
+            .copied()
+            .zip(teacher.durations.seconds(teacher.time_scale_s))
+            .collect();
+        dir.write(
+            "durations.csv",
+            engine::output::csv(
+                &["alpha".to_string(), "on_time".to_string()],
+                curve.iter().map(|&(a, t)| vec![a, t]),
+            )
+            .as_bytes(),
+        )?;
+        dir.write(
+            "durations.svg",
+            figures::durations_svg(&curve, &neurons, self.cfg.epsilon, unit).as_bytes(),
+        )?;
+        Ok(())
+    }
+
     /// `learning.svg`, `graph.svg`.
     fn write_learner_figures(
         &self,
@@ -316,8 +363,8 @@ impl Outputs<'_> {
             &rec.gamma,
             alpha,
             kappa_per_s,
-            &rec.teacher,
-            &rec.learner,
+            (&rec.teacher, &rec.learner),
+            time_unit(self.cfg, self.prepared),
         );
         dir.write("learning.svg", svg.as_bytes())?;
         dir.write(

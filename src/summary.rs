@@ -11,6 +11,19 @@ use learning::{Learner, Phase};
 use serde::Serialize;
 use wlc::{Couplings, MeasureOptions, Network, Pathway, measure_durations};
 
+/// An order as people write it: "1 → 3 → 2".
+///
+/// ```
+/// assert_eq!(mimic::summary::order_text(&[1, 3, 2]), "1 → 3 → 2");
+/// ```
+pub fn order_text(order: &[usize]) -> String {
+    order
+        .iter()
+        .map(|m| m.to_string())
+        .collect::<Vec<_>>()
+        .join(" → ")
+}
+
 /// The teacher section of `summary.json` (keys are public surface: keep them).
 #[derive(Debug, Clone, Serialize)]
 pub struct TeacherSummary {
@@ -41,6 +54,9 @@ pub struct NetworkSummary {
     pub epsilon: f64,
     /// Seconds per model time unit.
     pub time_scale_s: f64,
+    /// What the pictures' time axes count: "s", or "model units" when the config fixes no
+    /// time in seconds (no `time_scale_s`, durations, backend or recording).
+    pub time_unit: String,
     /// Integrator and tolerances used.
     pub integrator: String,
     /// Smallest and largest activity recorded: 0 < x ≤ 1 + ε.

@@ -28,6 +28,7 @@ pub mod clock;
 pub mod config;
 pub mod conformance;
 pub mod error;
+pub mod layout;
 pub mod observation;
 pub mod observer;
 pub mod output;

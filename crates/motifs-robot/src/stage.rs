@@ -335,6 +335,7 @@ fn write_robot_outputs(
         .last()
         .map_or(0.0, |p| p.1);
     if with_learner {
+        write_curvature(dir, (&ot, &ol), h, period_s, cfg.smoothing_s)?;
         dir.write(
             "distance.csv",
             csv(
@@ -432,8 +433,9 @@ fn write_rosbag(
     dir.write("metadata.yaml", yaml.as_bytes())
 }
 
-/// Like the paper's Fig. 5: teacher and learner paths side by side in the arena, coloured by
-/// motif and fading with age, and D(t) below.
+/// Like the paper's Fig. 5: teacher and learner paths side by side at the same scale (the
+/// arena and everything either robot drove), axes in metres, coloured by motif and fading with
+/// age, one legend under both, and D(t) below.
 pub fn paths_svg(
     cfg: &RobotConfig,
     teacher: &[PathSample],
@@ -442,25 +444,31 @@ pub fn paths_svg(
 ) -> String {
     let n = cfg.motifs.len();
     let (aw, ah) = (cfg.arena_m[0], cfg.arena_m[1]);
-    // Each panel shows the arena and, if the robot left it, everything it drove.
-    let view = |path: &[PathSample]| {
-        let b = bounding_box(path);
-        let (x0, y0) = (b[0].min(0.0) - 0.1, b[1].min(0.0) - 0.1);
-        let (x1, y1) = (b[2].max(aw) + 0.1, b[3].max(ah) + 0.1);
-        [x0, y0, x1, y1]
-    };
-    let views = [view(teacher), view(learner)];
-    let panel_w = 540.0;
-    let inner_w = panel_w - 40.0;
-    let inner_h = views
+    let mut b = [0.0, 0.0, aw, ah];
+    for path in [teacher, learner] {
+        if !path.is_empty() {
+            let p = bounding_box(path);
+            b = [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[2]), b[3].max(p[3])];
+        }
+    }
+    let v = [b[0] - 0.1, b[1] - 0.1, b[2] + 0.1, b[3] + 0.1];
+    let (width, left, gap) = (1100.0, 56.0, 70.0);
+    let panel_w = (width - left - gap - 20.0) / 2.0;
+    let scale = (panel_w / (v[2] - v[0])).min(600.0 / (v[3] - v[1]));
+    let (inner_w, inner_h) = ((v[2] - v[0]) * scale, (v[3] - v[1]) * scale);
+    let top = 40.0;
+    let legend_y = top + inner_h + 56.0;
+    let kinds: Vec<String> = cfg
+        .motif_kinds
         .iter()
-        .map(|v| (v[3] - v[1]) * inner_w / (v[2] - v[0]))
-        .fold(0.0, f64::max)
-        .min(700.0);
-    let panel_h = inner_h + 70.0;
-    let width = 2.0 * panel_w;
+        .enumerate()
+        .map(|(m, kind)| format!("M{} {kind}", m + 1))
+        .collect();
+    let legend_rows = legend_layout(&kinds, width - 2.0 * left);
+    let note_y = legend_y + 18.0 * legend_rows.len() as f64 + 6.0;
+    let panel_h = note_y + 10.0;
     let chart_h = 260.0;
-    let height = panel_h + chart_h + 30.0;
+    let height = panel_h + chart_h + 10.0;
     let mut svg = format!(
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"#
     );
@@ -468,12 +476,9 @@ pub fn paths_svg(
         .into_iter()
         .enumerate()
     {
-        let v = views[k];
-        let scale = (inner_w / (v[2] - v[0])).min(inner_h / (v[3] - v[1]));
-        let ox = k as f64 * panel_w + 20.0;
-        let oy = 40.0;
+        let ox = left + k as f64 * (panel_w + gap);
         let sx = |x: f64| ox + (x - v[0]) * scale;
-        let sy = |y: f64| oy + (v[3] - y) * scale;
+        let sy = |y: f64| top + (v[3] - y) * scale;
         let _ = write!(
             svg,
             r#"<text x="{ox:.1}" y="24" font-size="14" font-weight="bold">{}</text>"#,
@@ -481,12 +486,13 @@ pub fn paths_svg(
         );
         let _ = write!(
             svg,
-            r##"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="#fafafa" stroke="#444"/>"##,
+            r##"<rect class="plot-area" x="{ox:.1}" y="{top:.1}" width="{inner_w:.1}" height="{inner_h:.1}" fill="none" stroke="#bbb"/><rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="#fafafa" stroke="#444"/>"##,
             sx(0.0),
             sy(ah),
             aw * scale,
             ah * scale
         );
+        axes_in_metres(&mut svg, v, (ox, top, inner_w, inner_h), k == 0);
         let end = path.last().map_or(1.0, |s| s.t).max(1e-9);
         let px = |s: &PathSample| (sx(s.pose.x.value()), sy(s.pose.y.value()));
         // One polyline per run of a motif; opacity grows with time (the brighter, the newer).
@@ -510,33 +516,187 @@ pub fn paths_svg(
             );
             i = j;
         }
-        for (m, kind) in cfg.motif_kinds.iter().enumerate() {
-            let lx = ox + 8.0 + m as f64 * 80.0;
-            let ly = oy + inner_h + 24.0;
+    }
+    for (row, entries) in legend_rows.iter().enumerate() {
+        let ly = legend_y + 18.0 * row as f64;
+        for &(m, x) in entries {
+            let lx = left + x;
             let _ = write!(
                 svg,
-                r#"<rect x="{lx:.1}" y="{:.1}" width="12" height="12" fill="{}"/><text x="{:.1}" y="{ly:.1}" font-size="11">M{} {}</text>"#,
+                r#"<g class="legend-entry"><rect x="{lx:.1}" y="{:.1}" width="12" height="12" fill="{}"/><text x="{:.1}" y="{ly:.1}" font-size="11">{}</text></g>"#,
                 ly - 10.0,
                 color(m, n),
                 lx + 16.0,
-                m + 1,
-                escape(kind)
+                escape(&kinds[m])
             );
         }
     }
+    let _ = write!(
+        svg,
+        r##"<text x="{left:.1}" y="{note_y:.1}" font-size="11" fill="#444">Colour: the motif being driven. Faint = early in the run, full colour = its end (opacity grows with time, as in the paper's Fig. 5A). Dark frame: the arena; light frame: what the robots drove outside it.</text>"##
+    );
     let chart = Chart {
         title: "C  curvature distance D(t) between teacher and learner (paper eq. 26)".into(),
         x_label: "time (s)".into(),
         y_label: "D (1/m)".into(),
-        series: vec![Series {
-            label: "D(t)".into(),
-            color: "#222".into(),
-            points: d.to_vec(),
-            dashed: false,
-        }],
+        series: vec![Series::line("D(t)", "#222", d.to_vec())],
         ..Default::default()
     };
-    chart.render_into(&mut svg, 0.0, panel_h + 10.0, width, chart_h);
+    chart.render_into(&mut svg, 0.0, panel_h, width, chart_h);
     svg.push_str("</svg>\n");
     svg
+}
+
+/// Legend entries `(index, x offset)` in rows no wider than `width`: a 12 px swatch, the
+/// label, 20 px between entries.
+fn legend_layout(labels: &[String], width: f64) -> Vec<Vec<(usize, f64)>> {
+    let mut rows = vec![Vec::new()];
+    let mut x = 0.0;
+    for (m, label) in labels.iter().enumerate() {
+        let w = 16.0 + engine::plot::text_width(label, 11.0) + 20.0;
+        if x > 0.0 && x + w > width {
+            rows.push(Vec::new());
+            x = 0.0;
+        }
+        rows.last_mut().expect("one row at least").push((m, x));
+        x += w;
+    }
+    rows
+}
+
+/// Ticks in metres under a panel and, for the first panel, left of it (both panels share the
+/// scale, so the second's vertical axis is the first's).
+fn axes_in_metres(svg: &mut String, v: [f64; 4], (ox, oy, w, h): (f64, f64, f64, f64), y_axis: bool) {
+    let scale = w / (v[2] - v[0]);
+    for t in engine::plot::ticks(v[0], v[2], 6) {
+        let x = ox + (t - v[0]) * scale;
+        let _ = write!(
+            svg,
+            r##"<line x1="{x:.1}" y1="{:.1}" x2="{x:.1}" y2="{:.1}" stroke="#444"/><text x="{x:.1}" y="{:.1}" font-size="11" text-anchor="middle">{}</text>"##,
+            oy + h,
+            oy + h + 4.0,
+            oy + h + 16.0,
+            engine::plot::tick_label(t)
+        );
+    }
+    let _ = write!(
+        svg,
+        r#"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle">x (m)</text>"#,
+        ox + w / 2.0,
+        oy + h + 32.0
+    );
+    if !y_axis {
+        return;
+    }
+    for t in engine::plot::ticks(v[1], v[3], 5) {
+        let y = oy + (v[3] - t) * scale;
+        let _ = write!(
+            svg,
+            r##"<line x1="{:.1}" y1="{y:.1}" x2="{ox:.1}" y2="{y:.1}" stroke="#444"/><text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end">{}</text>"##,
+            ox - 4.0,
+            ox - 6.0,
+            y + 4.0,
+            engine::plot::tick_label(t)
+        );
+    }
+    let _ = write!(
+        svg,
+        r#"<text transform="translate({:.1},{:.1}) rotate(-90)" font-size="12" text-anchor="middle">y (m)</text>"#,
+        ox - 40.0,
+        oy + h / 2.0
+    );
+}
+
+/// `curvature.csv` (t, c_teacher, c_learner: the curvature of each robot's camera view after
+/// smoothing, in 1/m) and `curvature.svg`, the paper's Fig. 5C inset: the learner's curvature
+/// with the teacher's superimposed, in the first, a middle and the last full period, the
+/// teacher shifted by the lag that D(t) picks at the window's end.
+fn write_curvature(
+    dir: &mut OutputDir,
+    (teacher, learner): (&[(f64, f64)], &[(f64, f64)]),
+    h: f64,
+    period_s: f64,
+    smoothing_s: f64,
+) -> Result<(), WriteError> {
+    let smoother = crate::curvature::Smoother::cubic((smoothing_s / h).round() as usize);
+    let trim = |mut c: Vec<f64>| {
+        c.truncate(c.len().saturating_sub(smoother.half_window));
+        c
+    };
+    let ct = trim(crate::curvature::curvature(teacher, h, &smoother));
+    let cl = trim(crate::curvature::curvature(learner, h, &smoother));
+    let m = ct.len().min(cl.len());
+    dir.write(
+        "curvature.csv",
+        csv(
+            &["t", "c_teacher", "c_learner"].map(String::from),
+            (0..m).map(|k| vec![k as f64 * h, ct[k], cl[k]]),
+        )
+        .as_bytes(),
+    )?;
+    let window = ((period_s / h).round() as usize).max(1);
+    let full = m / window;
+    if full == 0 {
+        return Ok(());
+    }
+    let picks = [0, full / 2, full - 1];
+    let names = ["first period", "a middle period", "last period"];
+    let charts: Vec<Chart> = picks
+        .iter()
+        .zip(names)
+        .enumerate()
+        .map(|(i, (&p, name))| {
+            let (a, b) = (p * window, (p + 1) * window);
+            let lag = best_lag(&ct, &cl, b, window);
+            Chart {
+                title: format!(
+                    "{}  {name}: learner (blue) and teacher (orange) shifted by D(t)'s lag, {} s",
+                    ["A", "B", "C"][i],
+                    format!("{:.1}", lag as f64 * h)
+                ),
+                x_label: "time (s)".into(),
+                y_label: "curvature (1/m)".into(),
+                series: vec![
+                    Series::line(
+                        "learner",
+                        "#1f77b4",
+                        (a..b).map(|k| (k as f64 * h, cl[k])).collect(),
+                    ),
+                    Series::line(
+                        "teacher",
+                        "#ff7f0e",
+                        (a..b)
+                            .filter(|&k| k + lag < m)
+                            .map(|k| (k as f64 * h, ct[k + lag]))
+                            .collect(),
+                    ),
+                ],
+                ..Default::default()
+            }
+        })
+        .collect();
+    dir.write(
+        "curvature.svg",
+        engine::plot::figure(&charts, 1100.0, 230.0).as_bytes(),
+    )
+}
+
+/// The lag k ≤ `window` that D(t) (paper eq. 26) picks for the window of learner samples
+/// ending at `end`: the teacher's curvature at s + k closest to the learner's at s.
+fn best_lag(teacher: &[f64], learner: &[f64], end: usize, window: usize) -> usize {
+    let start = end.saturating_sub(window);
+    let m = teacher.len().min(learner.len());
+    let cost = |k: usize| -> f64 {
+        (start..end)
+            .filter(|s| s + k < m)
+            .map(|s| {
+                let d = teacher[s + k] - learner[s];
+                d * d
+            })
+            .sum::<f64>()
+            / (start..end).filter(|s| s + k < m).count().max(1) as f64
+    };
+    (0..=window)
+        .min_by(|&a, &b| cost(a).total_cmp(&cost(b)))
+        .unwrap_or(0)
 }
