@@ -1,6 +1,7 @@
 //! `mimic run` and `mimic render` as commands: the config loaded, flags applied, the run, what
 //! is printed and the exit status.
 
+use crate::summary::order_text;
 use crate::config::Config;
 use crate::error::Result;
 use crate::registry::Registry;
@@ -98,26 +99,38 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
         );
     } else if !quiet {
         let t = &result.summary.teacher;
-        println!("teacher  order {:?}  period {:.4} s", t.order, t.period_s);
-        println!(
-            "         durations_s {:?}",
-            t.durations_s
-                .iter()
-                .map(|d| (d * 1e4).round() / 1e4)
+        let seconds = |v: &[f64]| {
+            v.iter()
+                .map(|d| format!("{d:.4}"))
                 .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let or_dash = |v: Option<f64>, digits: usize| {
+            v.map_or_else(|| "—".to_string(), |v| format!("{v:.digits$}"))
+        };
+        println!(
+            "teacher  order {}  period {:.4} s",
+            order_text(&t.order),
+            t.period_s
         );
+        println!("         durations_s {}", seconds(&t.durations_s));
         if let (Some(l), Some(r), Some(tm)) = (
             &result.summary.learner,
             &result.summary.rewiring,
             &result.summary.timing,
         ) {
             println!(
-                "learner  order {:?}  iterations {:?} (bound {})  phase {}",
-                l.order, r.iterations, r.bound, l.phase
+                "learner  order {}  iterations {} (bound {})  phase {}",
+                order_text(&l.order),
+                r.iterations.map_or_else(|| "—".to_string(), |k| k.to_string()),
+                r.bound,
+                l.phase
             );
             println!(
-                "         max |γ−α| {:.3e}  κ {:?}  periods to 1e-3 {:?}",
-                tm.max_gamma_error, tm.kappa, tm.periods_to_1e_3
+                "         max |γ−α| {:.3e}  κ {} per model unit  periods to 1e-3 {}",
+                tm.max_gamma_error,
+                or_dash(tm.kappa, 5),
+                or_dash(tm.periods_to_1e_3, 2)
             );
         }
         println!(

@@ -47,7 +47,27 @@ fn run_ok(config: &str, name: &str, extra: &[&str]) -> PathBuf {
     args.extend_from_slice(extra);
     let o = mimic(&args);
     assert!(o.status.success(), "{config}: {}", stderr(&o));
+    assert_pictures_read_well(&out);
     out
+}
+
+/// Every picture of a run laid out cleanly (`engine::layout::check`), and a report without
+/// Rust debug text that cites the paper and captions each picture.
+fn assert_pictures_read_well(out: &Path) {
+    let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+    for entry in std::fs::read_dir(out).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "svg") {
+            let problems = engine::layout::check(&std::fs::read_to_string(&path).unwrap());
+            assert!(problems.is_empty(), "{}:\n{}", path.display(), problems.join("\n"));
+            let name = path.file_name().unwrap().to_str().unwrap();
+            assert!(report.contains(&format!("<b>{name}</b>")), "{name} not in the report");
+        }
+    }
+    for debug in ["Some(", "None", "Ok(", "Err(", "[1.0,"] {
+        assert!(!report.contains(debug), "report.html shows {debug:?}");
+    }
+    assert!(report.contains("doi:10.1103/PhysRevE.97.052308"));
 }
 
 fn summary(dir: &Path) -> serde_json::Value {
@@ -69,7 +89,8 @@ fn fig2_run_writes_summary_csv_and_svg() {
     let csv = std::fs::read_to_string(out.join("activity.csv")).unwrap();
     assert!(csv.starts_with("t,x1,x2,x3,x4,x5,x6\n"));
     let svg = std::fs::read_to_string(out.join("activity.svg")).unwrap();
-    assert!(svg.starts_with("<svg") && svg.matches("<path").count() == 6);
+    // Two panels (the run, its last period), one curve per neuron in each.
+    assert!(svg.starts_with("<svg") && svg.matches("<path").count() == 12);
 }
 
 #[test]
@@ -442,6 +463,33 @@ fn robot_zigzag_fits_the_arena_and_turns_both_ways_equally() {
     assert_eq!(s["metric"]["teacher_fits_arena"], true);
     let d: Vec<f64> = serde_json::from_value(s["teacher"]["durations_s"].clone()).unwrap();
     assert!(((d[2] + d[3]) - (d[4] + d[5])).abs() < 1e-3);
+    // The learner starts from another wiring: it rewires before it zigzags.
+    let found = s["rewiring"]["edges_found"].as_array().unwrap();
+    assert!(found.iter().any(|e| !e.as_array().unwrap().is_empty()));
+    assert_eq!(s["rewiring"]["converged"], true);
+    assert_eq!(s["metric"]["learner_fits_arena"], true);
+}
+
+/// Paper Fig. 3D: the learner keeps neuron 3 (turn right) on at first and circles, then zigzags
+/// like the teacher.
+#[test]
+fn paper_3_robots_learner_circles_first_then_follows() {
+    let out = run_ok("configs/paper-3-robots.toml", "p3robots", &["--quiet"]);
+    let s = summary(&out);
+    let path = std::fs::read_to_string(out.join("learner_path.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = path
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let period = s["teacher"]["period_s"].as_f64().unwrap();
+    // Columns t, x, y, heading, motif: over the learner's first 1.5 periods, mostly M3.
+    let early: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] < 1.5 * period).collect();
+    let m3 = early.iter().filter(|r| r[4] == 3.0).count() as f64 / early.len() as f64;
+    assert!(m3 > 0.6, "M3 share early: {m3}");
+    let d: Vec<f64> = serde_json::from_value(s["metric"]["distance_at_period"].clone()).unwrap();
+    assert!(d[0] > 1.0 && *d.last().unwrap() < 0.2, "D per period: {d:?}");
+    assert_eq!(s["metric"]["wall_contacts"]["learner"], 0);
 }
 
 #[test]
@@ -692,7 +740,10 @@ fn report_render_and_seed() {
     ]);
     assert!(o.status.code().is_some_and(|c| c <= 1), "{}", stderr(&o));
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert!(html.starts_with("<!doctype html>") && html.matches("<svg").count() >= 3);
+    assert!(
+        html.starts_with("<!doctype html>")
+            && html.matches("<img src=\"data:image/svg+xml;base64,").count() >= 3
+    );
     assert_eq!(summary(&out)["learner"]["seed"], 9);
     // render: the teacher alone, no learner outputs.
     let r = temp_dir("render");

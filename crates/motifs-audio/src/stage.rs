@@ -214,13 +214,27 @@ impl Stage for SynthStage {
         out: &mut OutputDir,
     ) -> Result<Option<Section>, WriteError> {
         let summary = write_audio_outputs(out, &self, facts)?;
-        let report = vec![(
-            "heard in learner_converged.wav".to_string(),
-            format!(
-                "{:?} / {:?}",
-                summary.learner_converged_order, summary.learner_converged_duration_errors
+        let heard = match (
+            &summary.learner_converged_order,
+            &summary.learner_converged_duration_errors,
+        ) {
+            (Some(order), Some(errors)) => format!(
+                "order {}; duration errors {}",
+                order
+                    .iter()
+                    .map(|m| m.to_string())
+                    .collect::<Vec<_>>()
+                    .join(" → "),
+                errors
+                    .iter()
+                    .map(|e| format!("{:+.2} %", 100.0 * e))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
-        )];
+            _ => "nothing heard: the learner did not converge, or its motifs have no pitch to hear"
+                .to_string(),
+        };
+        let report = vec![("heard in learner_converged.wav".to_string(), heard)];
         Ok(Some(Section {
             key: "audio",
             value: serde_json::to_value(summary).unwrap_or_default(),

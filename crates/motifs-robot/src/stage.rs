@@ -466,7 +466,7 @@ pub fn paths_svg(
         .collect();
     let legend_rows = legend_layout(&kinds, width - 2.0 * left);
     let note_y = legend_y + 18.0 * legend_rows.len() as f64 + 6.0;
-    let panel_h = note_y + 10.0;
+    let panel_h = note_y + 24.0;
     let chart_h = 260.0;
     let height = panel_h + chart_h + 10.0;
     let mut svg = format!(
@@ -531,10 +531,19 @@ pub fn paths_svg(
             );
         }
     }
-    let _ = write!(
-        svg,
-        r##"<text x="{left:.1}" y="{note_y:.1}" font-size="11" fill="#444">Colour: the motif being driven. Faint = early in the run, full colour = its end (opacity grows with time, as in the paper's Fig. 5A). Dark frame: the arena; light frame: what the robots drove outside it.</text>"##
-    );
+    for (k, line) in [
+        "Colour: the motif being driven. Faint = early in the run, full colour = its end",
+        "(opacity grows with time, as in the paper's Fig. 5A). Dark frame: the arena.",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let _ = write!(
+            svg,
+            r##"<text x="{left:.1}" y="{:.1}" font-size="11" fill="#444">{line}</text>"##,
+            note_y + 14.0 * k as f64
+        );
+    }
     let chart = Chart {
         title: "C  curvature distance D(t) between teacher and learner (paper eq. 26)".into(),
         x_label: "time (s)".into(),
