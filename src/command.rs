@@ -1,11 +1,11 @@
 //! `mimic run` and `mimic render` as commands: the config loaded, flags applied, the run, what
 //! is printed and the exit status.
 
-use crate::summary::order_text;
 use crate::config::Config;
 use crate::error::Result;
 use crate::registry::Registry;
 use crate::session::{RunOptions, output_folder, run_observed};
+use crate::summary::order_text;
 use std::path::Path;
 
 /// `mimic run`: load, override from flags, run, report.
@@ -122,7 +122,8 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
             println!(
                 "learner  order {}  iterations {} (bound {})  phase {}",
                 order_text(&l.order),
-                r.iterations.map_or_else(|| "—".to_string(), |k| k.to_string()),
+                r.iterations
+                    .map_or_else(|| "—".to_string(), |k| k.to_string()),
                 r.bound,
                 l.phase
             );

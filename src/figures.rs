@@ -3,7 +3,6 @@
 use crate::recorder::Recording;
 use engine::plot::{Chart, Interval, Series, color, figure};
 
-
 /// Stripe segments drawn at most: a picture is ~1000 pixels wide, so a long run's switches are
 /// gathered into this many equal slots, each coloured by the neuron on longest in it (the
 /// stripe, and the picture, stay the same size however many periods ran).
@@ -28,7 +27,7 @@ pub fn stripe(rec: &Recording, n: usize, end_s: f64) -> Vec<Interval> {
             start,
             end,
             color: color(w, n),
-            label: Some(format!("T{}", w + 1)),
+            label: None,
         })
         .collect()
 }
@@ -131,22 +130,26 @@ pub fn activity_chart(title: &str, rec: &Recording, n: usize, unit: TimeUnit) ->
 /// `activity.svg`: like the paper's Fig. 2B: the whole run, and its last full period (n
 /// switches) drawn wide, where every on-interval has room for its label T_j.
 pub fn activity_svg(rec: &Recording, n: usize, title: &str, unit: TimeUnit) -> String {
-    let mut whole = activity_chart(&format!("A  {title}"), rec, n, unit);
+    let whole = activity_chart(&format!("A  {title}"), rec, n, unit);
     let Some((start, end)) = last_period(rec, n) else {
         return figure(&[whole], 1100.0, 340.0);
     };
     // The labels T_j go on the wide panel B only: on A most intervals are too narrow for them.
-    for iv in &mut whole.stripe {
-        iv.label = None;
-    }
     let mut zoom = activity_chart("B  the last full period", rec, n, unit);
     for s in &mut zoom.series {
         s.points.retain(|p| p.0 >= start && p.0 <= end);
     }
-    zoom.stripe.retain(|iv| iv.end > start && iv.start < end);
-    for iv in &mut zoom.stripe {
-        (iv.start, iv.end) = (iv.start.max(start), iv.end.min(end));
-    }
+    // Its stripe from the switches themselves: one labelled interval per on-time T_j.
+    let k = rec.switches.len();
+    zoom.stripe = rec.switches[k - n - 1..]
+        .windows(2)
+        .map(|w| Interval {
+            start: w[0].t,
+            end: w[1].t,
+            color: color(w[0].to, n),
+            label: Some(format!("T{}", w[0].to + 1)),
+        })
+        .collect();
     figure(&[whole, zoom], 1100.0, 340.0)
 }
 
@@ -196,9 +199,11 @@ pub fn learning_svg(
     let (lo, hi) = gamma
         .iter()
         .flatten()
-        .fold((0.0f64, 1.0f64), |(a, b), &g| (a.min(g), b.max(g)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &g| {
+            (a.min(g), b.max(g))
+        });
     let range_note = if lo < 0.0 || hi > 1.0 {
-        format!("; γ spans [{lo:.2}, {hi:.2}] while rewiring")
+        format!("; γ spans [{lo:.2}, {hi:.2}], outside (0, 1) on the way")
     } else {
         String::new()
     };
@@ -242,7 +247,10 @@ pub fn learning_svg(
         ..Default::default()
     };
     let c = activity_chart("C  teacher activity x(t)", teacher, n, unit);
-    let d = activity_chart("D  learner activity y(t)", learner, n, unit);
+    let mut d = activity_chart("D  learner activity y(t)", learner, n, unit);
+    for (j, s) in d.series.iter_mut().enumerate() {
+        s.label = format!("y{}", j + 1);
+    }
     figure(&[a, b, c, d], 1100.0, 300.0)
 }
 
@@ -256,9 +264,7 @@ pub fn durations_svg(
     unit: TimeUnit,
 ) -> String {
     let chart = Chart {
-        title: format!(
-            "On-time T against the coupling α, ε = {epsilon:e}"
-        ),
+        title: format!("On-time T against the coupling α, ε = {epsilon:e}"),
         x_label: "coupling α".into(),
         y_label: format!("on-time T ({})", unit.short()),
         series: vec![
@@ -513,7 +519,11 @@ pub fn graph_svg(n: usize, reports: &[learning::IterationReport]) -> String {
             let r = rewiring[k - 1];
             let mut edges: Vec<(usize, usize, &str)> = Vec::new();
             edges.extend(r.wrong.iter().map(|&(a, b)| {
-                (a, b, r##"stroke="#999" stroke-width="1.2" stroke-dasharray="4,3""##)
+                (
+                    a,
+                    b,
+                    r##"stroke="#999" stroke-width="1.2" stroke-dasharray="4,3""##,
+                )
             }));
             edges.extend(
                 r.confirmed_before
@@ -552,13 +562,22 @@ pub fn graph_svg(n: usize, reports: &[learning::IterationReport]) -> String {
         12.0,
         h - legend_h / 2.0,
         &[
-            (r##"stroke="#d62728" stroke-width="3""##.into(), "found in this iteration"),
-            (r##"stroke="#f2a0a0" stroke-width="2""##.into(), "found before"),
+            (
+                r##"stroke="#d62728" stroke-width="3""##.into(),
+                "found in this iteration",
+            ),
+            (
+                r##"stroke="#f2a0a0" stroke-width="2""##.into(),
+                "found before",
+            ),
             (
                 r##"stroke="#999" stroke-width="1.2" stroke-dasharray="4,3""##.into(),
                 "wrong: rewired next",
             ),
-            (r##"stroke="#aaa" stroke-width="0.7""##.into(), "possible connection"),
+            (
+                r##"stroke="#aaa" stroke-width="0.7""##.into(),
+                "possible connection",
+            ),
         ],
     );
     svg.push_str("</svg>\n");

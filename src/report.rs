@@ -34,24 +34,43 @@ fn number(v: f64) -> String {
     if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
         format!("{v:.3e}")
     } else {
-        format!("{:.4}", v)
-            .trim_end_matches('0')
-            .trim_end_matches('.')
-            .to_string()
+        let decimals = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+        let text = format!("{v:.decimals$}");
+        if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            text
+        }
     }
 }
 
 /// What a picture shows, in the words of the paper's captions (`None` for a backend's own).
 pub fn caption(file: &str) -> Option<&'static str> {
     Some(match file {
-        "activity.svg" => "Teacher activity x(t), like the paper's Fig. 2B. A: the whole run; B: its last full period. Each neuron switches between on and off; the stripe under each panel shows which neuron is on, labelled T_j where the interval is wide enough.",
-        "network.svg" => "The teacher's network, like the paper's Fig. 2A: every pair of neurons inhibits each other with strength 2 (grey); the red arrows are the pathway j → σ(j), labelled with the coupling α_j that sets how long neuron j stays on.",
-        "durations.svg" => "On-time T against the coupling α for this run's ε (the paper's Fig. 2C): the curve is a network with every α_j = α (as `mimic durations` measures it); the dots are this teacher's neurons (α_j, T_j), which also depend a little on their neighbours. Numbers: durations.csv.",
-        "learning.svg" => "Learning of the temporal pattern, like the paper's Fig. 3. A: the learner's couplings γ(t) (solid) converge to the teacher's α (dashed), over the whole range γ takes while rewiring. B: the errors ‖γ − α‖₂ (the paper's Definition 2) and max_j |γ_j − α_j| on a log scale, with the slope −κ of Theorem 1. C, D: teacher and learner activity; the learner's y may leave [0, 1] while its couplings are far from α.",
-        "graph.svg" => "Learning of the teacher's graph, like the paper's Fig. 4. First panel: every possible connection and the number of possible orders (n − 1)!. Then one panel per rewiring iteration: red arrows newly found connections, light red ones found before, grey dashed wrong ones; under each, the learner's wiring as its cycles.",
-        "paths.svg" => "Teacher (A) and learner (B) paths in the arena at the same scale, like the paper's Fig. 5A–B; colour is the motif being driven, brightness grows with time. C: the curvature distance D(t) between them (paper eq. 26).",
-        "curvature.svg" => "The inset of the paper's Fig. 5C: the learner's path curvature (blue) with the teacher's superimposed (orange) in three windows, shifted by the lag D(t) picks; they coincide more as the learner learns. Numbers: curvature.csv.",
-        "spectrogram.svg" => "Teacher (A) and learner (B) sound as log-frequency spectrograms, with the motifs heard in them as a stripe underneath.",
+        "activity.svg" => {
+            "Teacher activity x(t), like the paper's Fig. 2B. A: the whole run; B: its last full period. Each neuron switches between on and off; the stripe under each panel shows which neuron is on, labelled T_j where the interval is wide enough."
+        }
+        "network.svg" => {
+            "The teacher's network, like the paper's Fig. 2A: every pair of neurons inhibits each other with strength 2 (grey); the red arrows are the pathway j → σ(j), labelled with the coupling α_j that sets how long neuron j stays on."
+        }
+        "durations.svg" => {
+            "On-time T against the coupling α for this run's ε (the paper's Fig. 2C): the curve is a network with every α_j = α (as `mimic durations` measures it); the dots are this teacher's neurons (α_j, T_j), which also depend a little on their neighbours. Numbers: durations.csv."
+        }
+        "learning.svg" => {
+            "Learning of the temporal pattern, like the paper's Fig. 3. A: the learner's couplings γ(t) (solid) converge to the teacher's α (dashed), over the whole range γ takes while rewiring. B: the errors ‖γ − α‖₂ (the paper's Definition 2) and max_j |γ_j − α_j| on a log scale, with the slope −κ of Theorem 1. C, D: teacher and learner activity; the learner's y may leave [0, 1] while its couplings are far from α."
+        }
+        "graph.svg" => {
+            "Learning of the teacher's graph, like the paper's Fig. 4. First panel: every possible connection and the number of possible orders (n − 1)!. Then one panel per rewiring iteration: red arrows newly found connections, light red ones found before, grey dashed wrong ones; under each, the learner's wiring as its cycles."
+        }
+        "paths.svg" => {
+            "Teacher (A) and learner (B) paths in the arena at the same scale, like the paper's Fig. 5A–B; colour is the motif being driven, brightness grows with time. C: the curvature distance D(t) between them (paper eq. 26)."
+        }
+        "curvature.svg" => {
+            "The inset of the paper's Fig. 5C: the learner's path curvature (blue) with the teacher's superimposed (orange) in three windows, shifted by the lag D(t) picks; they coincide more as the learner learns. Numbers: curvature.csv."
+        }
+        "spectrogram.svg" => {
+            "Teacher (A) and learner (B) sound as log-frequency spectrograms, with the motifs heard in them as a stripe underneath."
+        }
         _ => return None,
     })
 }
@@ -163,9 +182,9 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)]) -> String {
             escape(text)
         );
     }
-    let _ = write!(
+    let _ = writeln!(
         html,
-        "<p>Numbers in full: summary.json; data: the CSV and WAV files beside this page.</p><p>The method: {}.</p></body></html>\n",
+        "<p>Numbers in full: summary.json; data: the CSV and WAV files beside this page.</p><p>The method: {}.</p></body></html>",
         escape(PAPER)
     );
     html
@@ -214,7 +233,8 @@ mod tests {
 
     #[test]
     fn numbers_read_as_numbers() {
-        assert_eq!(number(0.004971234), "4.971e-3");
+        assert_eq!(number(0.004971234), "0.004971");
+        assert_eq!(number(0.0004971234), "4.971e-4");
         assert_eq!(number(5.0), "5");
         assert_eq!(number(12.25), "12.25");
         assert_eq!(or_dash(None::<f64>, number), "—");

@@ -59,9 +59,17 @@ fn assert_pictures_read_well(out: &Path) {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "svg") {
             let problems = engine::layout::check(&std::fs::read_to_string(&path).unwrap());
-            assert!(problems.is_empty(), "{}:\n{}", path.display(), problems.join("\n"));
+            assert!(
+                problems.is_empty(),
+                "{}:\n{}",
+                path.display(),
+                problems.join("\n")
+            );
             let name = path.file_name().unwrap().to_str().unwrap();
-            assert!(report.contains(&format!("<b>{name}</b>")), "{name} not in the report");
+            assert!(
+                report.contains(&format!("<b>{name}</b>")),
+                "{name} not in the report"
+            );
         }
     }
     for debug in ["Some(", "None", "Ok(", "Err(", "[1.0,"] {
@@ -488,7 +496,10 @@ fn paper_3_robots_learner_circles_first_then_follows() {
     let m3 = early.iter().filter(|r| r[4] == 3.0).count() as f64 / early.len() as f64;
     assert!(m3 > 0.6, "M3 share early: {m3}");
     let d: Vec<f64> = serde_json::from_value(s["metric"]["distance_at_period"].clone()).unwrap();
-    assert!(d[0] > 1.0 && *d.last().unwrap() < 0.2, "D per period: {d:?}");
+    assert!(
+        d[0] > 1.0 && *d.last().unwrap() < 0.2,
+        "D per period: {d:?}"
+    );
     assert_eq!(s["metric"]["wall_contacts"]["learner"], 0);
 }
 
@@ -742,7 +753,10 @@ fn report_render_and_seed() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(
         html.starts_with("<!doctype html>")
-            && html.matches("<img src=\"data:image/svg+xml;base64,").count() >= 3
+            && html
+                .matches("<img src=\"data:image/svg+xml;base64,")
+                .count()
+                >= 3
     );
     assert_eq!(summary(&out)["learner"]["seed"], 9);
     // render: the teacher alone, no learner outputs.

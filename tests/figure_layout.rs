@@ -56,7 +56,11 @@ fn reports(n: usize) -> Vec<IterationReport> {
 
 fn assert_clean(name: &str, n: usize, svg: &str) {
     let problems = engine::layout::check(svg);
-    assert!(problems.is_empty(), "{name} at n = {n}:\n{}", problems.join("\n"));
+    assert!(
+        problems.is_empty(),
+        "{name} at n = {n}:\n{}",
+        problems.join("\n")
+    );
 }
 
 #[test]
@@ -69,7 +73,12 @@ fn every_picture_is_laid_out_cleanly_from_3_to_50_neurons() {
         let times: Vec<f64> = (0..200).map(|k| k as f64).collect();
         let gamma: Vec<Vec<f64>> = times
             .iter()
-            .map(|&t| alpha.iter().map(|a| a - 7.5 * (-t / 20.0f64).exp()).collect())
+            .map(|&t| {
+                alpha
+                    .iter()
+                    .map(|a| a - 7.5 * (-t / 20.0f64).exp())
+                    .collect()
+            })
             .collect();
         for unit in [TimeUnit::Seconds, TimeUnit::Model] {
             assert_clean(
@@ -113,7 +122,9 @@ fn a_deliberately_overlapping_legend_fails_the_check() {
     let squeezed = squeeze_legend(&svg, 10.0);
     let problems = engine::layout::check(&squeezed);
     assert!(
-        problems.iter().any(|p| p.contains("legend entries") && p.contains("overlap")),
+        problems
+            .iter()
+            .any(|p| p.contains("legend entries") && p.contains("overlap")),
         "{problems:?}"
     );
 }
@@ -161,4 +172,25 @@ fn shift_y(entry: &str, shift: f64) -> String {
         }
     }
     out
+}
+
+/// The pictures the README shows.
+#[test]
+fn the_readme_pictures_are_laid_out_cleanly() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/img");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "svg") {
+            let problems = engine::layout::check(&std::fs::read_to_string(&path).unwrap());
+            assert!(
+                problems.is_empty(),
+                "{}:\n{}",
+                path.display(),
+                problems.join("\n")
+            );
+            seen += 1;
+        }
+    }
+    assert!(seen >= 5, "{seen} pictures in docs/img");
 }

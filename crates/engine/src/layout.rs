@@ -256,12 +256,15 @@ fn parse(svg: &str) -> (Option<Bounds>, Vec<Item>) {
                             bottom: y + h,
                         })
                     }),
-                    "circle" => num("cx").zip(num("cy")).zip(num("r")).map(|((x, y), r)| Bounds {
-                        left: x - r,
-                        top: y - r,
-                        right: x + r,
-                        bottom: y + r,
-                    }),
+                    "circle" => num("cx")
+                        .zip(num("cy"))
+                        .zip(num("r"))
+                        .map(|((x, y), r)| Bounds {
+                            left: x - r,
+                            top: y - r,
+                            right: x + r,
+                            bottom: y + r,
+                        }),
                     _ => num("x1").zip(num("y1")).zip(num("x2").zip(num("y2"))).map(
                         |((a, b), (c, d))| Bounds {
                             left: a.min(c),

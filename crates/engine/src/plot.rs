@@ -40,7 +40,11 @@ pub struct Series {
 
 impl Series {
     /// A solid line.
-    pub fn line(label: impl Into<String>, color: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+    pub fn line(
+        label: impl Into<String>,
+        color: impl Into<String>,
+        points: Vec<(f64, f64)>,
+    ) -> Self {
         Self {
             label: label.into(),
             color: color.into(),
@@ -50,7 +54,11 @@ impl Series {
     }
 
     /// A dashed line (not in the legend).
-    pub fn dashed(label: impl Into<String>, color: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+    pub fn dashed(
+        label: impl Into<String>,
+        color: impl Into<String>,
+        points: Vec<(f64, f64)>,
+    ) -> Self {
         Self {
             style: Style::Dashed,
             ..Self::line(label, color, points)
@@ -58,7 +66,11 @@ impl Series {
     }
 
     /// Dots at the points.
-    pub fn dots(label: impl Into<String>, color: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+    pub fn dots(
+        label: impl Into<String>,
+        color: impl Into<String>,
+        points: Vec<(f64, f64)>,
+    ) -> Self {
         Self {
             style: Style::Dots,
             ..Self::line(label, color, points)
@@ -247,12 +259,24 @@ impl Chart {
         };
         // A fitted axis leaves 4 % of room where the data sets its end, so curves do not run
         // along the frame; an included bound is kept as it is.
-        let pad = if self.log_y { 0.0 } else { 0.04 * (data_y.1 - data_y.0) };
+        let pad = if self.log_y {
+            0.0
+        } else {
+            0.04 * (data_y.1 - data_y.0)
+        };
         let (mut ymin, mut ymax) = match (self.y_range, self.y_include) {
             (Some((a, b)), _) => (tr(a), tr(b)),
             (None, Some((a, b))) => (
-                if data_y.0 < tr(a) { data_y.0 - pad } else { tr(a) },
-                if data_y.1 > tr(b) { data_y.1 + pad } else { tr(b) },
+                if data_y.0 < tr(a) {
+                    data_y.0 - pad
+                } else {
+                    tr(a)
+                },
+                if data_y.1 > tr(b) {
+                    data_y.1 + pad
+                } else {
+                    tr(b)
+                },
             ),
             (None, None) => (data_y.0 - pad, data_y.1 + pad),
         };
@@ -471,7 +495,11 @@ impl Chart {
                 .filter(beyond)
                 .max_by(|a, b| {
                     let (a, b) = (tr(a.1), tr(b.1));
-                    if above { a.total_cmp(&b) } else { b.total_cmp(&a) }
+                    if above {
+                        a.total_cmp(&b)
+                    } else {
+                        b.total_cmp(&a)
+                    }
                 });
             let Some(&(x, y)) = extreme else { continue };
             let px = sx(x).clamp(left + 40.0, left + pw - 40.0);

@@ -448,7 +448,12 @@ pub fn paths_svg(
     for path in [teacher, learner] {
         if !path.is_empty() {
             let p = bounding_box(path);
-            b = [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[2]), b[3].max(p[3])];
+            b = [
+                b[0].min(p[0]),
+                b[1].min(p[1]),
+                b[2].max(p[2]),
+                b[3].max(p[3]),
+            ];
         }
     }
     let v = [b[0] - 0.1, b[1] - 0.1, b[2] + 0.1, b[3] + 0.1];
@@ -575,7 +580,12 @@ fn legend_layout(labels: &[String], width: f64) -> Vec<Vec<(usize, f64)>> {
 
 /// Ticks in metres under a panel and, for the first panel, left of it (both panels share the
 /// scale, so the second's vertical axis is the first's).
-fn axes_in_metres(svg: &mut String, v: [f64; 4], (ox, oy, w, h): (f64, f64, f64, f64), y_axis: bool) {
+fn axes_in_metres(
+    svg: &mut String,
+    v: [f64; 4],
+    (ox, oy, w, h): (f64, f64, f64, f64),
+    y_axis: bool,
+) {
     let scale = w / (v[2] - v[0]);
     for t in engine::plot::ticks(v[0], v[2], 6) {
         let x = ox + (t - v[0]) * scale;
@@ -616,13 +626,16 @@ fn axes_in_metres(svg: &mut String, v: [f64; 4], (ox, oy, w, h): (f64, f64, f64,
     );
 }
 
+/// The camera's views of the teacher and the learner, (x, y) every camera period.
+type CameraViews<'a> = (&'a [(f64, f64)], &'a [(f64, f64)]);
+
 /// `curvature.csv` (t, c_teacher, c_learner: the curvature of each robot's camera view after
 /// smoothing, in 1/m) and `curvature.svg`, the paper's Fig. 5C inset: the learner's curvature
 /// with the teacher's superimposed, in the first, a middle and the last full period, the
 /// teacher shifted by the lag that D(t) picks at the window's end.
 fn write_curvature(
     dir: &mut OutputDir,
-    (teacher, learner): (&[(f64, f64)], &[(f64, f64)]),
+    views: CameraViews<'_>,
     h: f64,
     period_s: f64,
     smoothing_s: f64,
@@ -632,6 +645,7 @@ fn write_curvature(
         c.truncate(c.len().saturating_sub(smoother.half_window));
         c
     };
+    let (teacher, learner) = views;
     let ct = trim(crate::curvature::curvature(teacher, h, &smoother));
     let cl = trim(crate::curvature::curvature(learner, h, &smoother));
     let m = ct.len().min(cl.len());
@@ -659,9 +673,9 @@ fn write_curvature(
             let lag = best_lag(&ct, &cl, b, window);
             Chart {
                 title: format!(
-                    "{}  {name}: learner (blue) and teacher (orange) shifted by D(t)'s lag, {} s",
+                    "{}  {name}: learner (blue) and teacher (orange) shifted by D(t)'s lag, {:.1} s",
                     ["A", "B", "C"][i],
-                    format!("{:.1}", lag as f64 * h)
+                    lag as f64 * h
                 ),
                 x_label: "time (s)".into(),
                 y_label: "curvature (1/m)".into(),
