@@ -257,6 +257,13 @@ pub fn learning_svg(
 /// `durations.svg`, like the paper's Fig. 2C: a neuron's on-time against its coupling α for
 /// the run's ε (the curve: every α_j = α, measured by `wlc::measure_durations`, as `mimic
 /// durations` does), and the run's own neurons (α_j, T_j) as dots.
+///
+/// ```
+/// use mimic::figures::{TimeUnit, durations_svg};
+/// let curve = mimic::rhythm::on_time_curve(3, 1e-4, 1.0);
+/// let svg = durations_svg(&curve, &[(0.2, 11.07), (0.6, 18.8)], 1e-4, TimeUnit::Model);
+/// assert!(svg.contains("on-time T (model units)"));
+/// ```
 pub fn durations_svg(
     curve: &[(f64, f64)],
     neurons: &[(f64, f64)],
@@ -351,6 +358,12 @@ fn legend_row(svg: &mut String, x: f64, y: f64, entries: &[(String, &str)]) -> f
 /// `network.svg`, like the paper's Fig. 2A: the n neurons on a ring, every pair coupled by
 /// inhibition of strength 2 (thin grey), and the pathway j → σ(j) in red with α_j on it (the
 /// coupling that sets how long neuron j stays on).
+///
+/// ```
+/// let svg = mimic::figures::network_svg(&[1, 3, 2], &[0.2, 0.6, 0.8]);
+/// assert_eq!(svg.matches(r#"class="node""#).count(), 3);
+/// assert!(engine::layout::check(&svg).is_empty());
+/// ```
 pub fn network_svg(order: &[usize], alpha: &[f64]) -> String {
     use std::fmt::Write;
     let n = alpha.len();

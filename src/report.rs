@@ -45,6 +45,11 @@ fn number(v: f64) -> String {
 }
 
 /// What a picture shows, in the words of the paper's captions (`None` for a backend's own).
+///
+/// ```
+/// assert!(mimic::report::caption("graph.svg").unwrap().contains("Fig. 4"));
+/// assert_eq!(mimic::report::caption("led.svg"), None);
+/// ```
 pub fn caption(file: &str) -> Option<&'static str> {
     Some(match file {
         "activity.svg" => {
