@@ -143,7 +143,9 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)]) -> String {
         row(
             &mut t,
             "duration errors (relative)",
-            or_dash(l.duration_errors.as_ref(), |d| list(d, 6)),
+            or_dash(l.duration_errors.as_ref(), |d| {
+                d.iter().map(|&e| number(e)).collect::<Vec<_>>().join(", ")
+            }),
         );
         row(
             &mut t,

@@ -227,7 +227,7 @@ impl Stage for SynthStage {
                     .join(" → "),
                 errors
                     .iter()
-                    .map(|e| format!("{:+.2} %", 100.0 * e))
+                    .map(|e| format!("{:+.3} %", 100.0 * e))
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
