@@ -152,59 +152,153 @@ pub enum Command {
     /// Learn many random teachers in parallel: iterations (Theorem 3) and timing (Theorem 1).
     ///
     /// Example: mimic sweep --n 3,6,13 --count 200 --seed 1 --out sweep.csv
-    Sweep {
-        /// Network sizes, comma-separated.
-        #[arg(long, default_value = "3,4,5,6,8,10,13")]
-        n: String,
-        /// Teachers per size.
-        #[arg(long, default_value_t = 200)]
-        count: usize,
-        /// Base seed.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Smallest α drawn.
-        #[arg(long = "alpha-min", default_value_t = 0.1, allow_hyphen_values = true)]
-        alpha_min: f64,
-        /// Largest α drawn.
-        #[arg(long = "alpha-max", default_value_t = 0.9, allow_hyphen_values = true)]
-        alpha_max: f64,
-        /// ε.
-        #[arg(long, default_value_t = crate::config::DEFAULT_EPSILON, allow_hyphen_values = true)]
-        epsilon: f64,
-        /// Observation step in model time units.
-        #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
-        dt: f64,
-        /// CSV file of one row per teacher.
-        #[arg(long, default_value = "sweep.csv")]
-        out: PathBuf,
-        /// No progress bar.
+    ///
+    /// On a cluster: mimic sweep … --shard 2/4 --out part-2.csv on each of four machines (or a
+    /// Slurm job array / Kubernetes Indexed Job, read from the environment), then
+    /// mimic sweep merge part-*.csv --out all.csv.
+    Sweep(SweepArgs),
+}
+
+/// `mimic sweep`: a sweep (or one shard of it), or `merge` of shards.
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SweepArgs {
+    /// `merge`: join shards.
+    #[command(subcommand)]
+    pub action: Option<SweepAction>,
+    /// The sweep's flags.
+    #[command(flatten)]
+    pub run: SweepFlags,
+}
+
+/// What `mimic sweep` can do besides sweeping.
+#[derive(Debug, Subcommand)]
+pub enum SweepAction {
+    /// Join the CSVs of a sweep's shards into the CSV the unsharded sweep writes.
+    ///
+    /// Example: mimic sweep merge part-1.csv part-2.csv part-3.csv part-4.csv --out all.csv
+    Merge {
+        /// The shards' CSVs.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// The joined CSV.
         #[arg(long)]
-        quiet: bool,
+        out: PathBuf,
     },
 }
 
-#[allow(clippy::too_many_arguments)]
-fn sweep_command(
-    n: &str,
-    count: usize,
-    seed: u64,
-    alpha_range: (f64, f64),
-    epsilon: f64,
-    dt: f64,
-    out: &std::path::Path,
-    quiet: bool,
-) -> Result<()> {
-    check_epsilon(epsilon)?;
-    let sizes: Vec<usize> = parse_list("--n", n)?;
+/// The flags of a sweep.
+#[derive(Debug, Args)]
+pub struct SweepFlags {
+    /// Network sizes, comma-separated.
+    #[arg(long, default_value = "3,4,5,6,8,10,13")]
+    pub n: String,
+    /// Teachers per size.
+    #[arg(long, default_value_t = 200)]
+    pub count: usize,
+    /// Base seed (each teacher's seed is derived from it, its size and its index).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Smallest α drawn.
+    #[arg(long = "alpha-min", default_value_t = 0.1, allow_hyphen_values = true)]
+    pub alpha_min: f64,
+    /// Largest α drawn.
+    #[arg(long = "alpha-max", default_value_t = 0.9, allow_hyphen_values = true)]
+    pub alpha_max: f64,
+    /// ε.
+    #[arg(long, default_value_t = crate::config::DEFAULT_EPSILON, allow_hyphen_values = true)]
+    pub epsilon: f64,
+    /// Observation step in model time units.
+    #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
+    pub dt: f64,
+    /// CSV file of one row per teacher, written as each finishes.
+    #[arg(long, default_value = "sweep.csv")]
+    pub out: PathBuf,
+    /// Run only part i of N (1 ≤ i ≤ N; teacher j is in part j mod N + 1). Without it, a
+    /// Slurm job array (SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT) or a Kubernetes Indexed
+    /// Job (JOB_COMPLETION_INDEX with --shards) picks the part.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// The number of parts when a Kubernetes Indexed Job's JOB_COMPLETION_INDEX picks one.
+    #[arg(long)]
+    pub shards: Option<usize>,
+    /// Keep the rows already in --out (from a run that was interrupted) and run the rest.
+    #[arg(long)]
+    pub resume: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+fn sweep_command(args: SweepArgs) -> Result<()> {
+    if let Some(SweepAction::Merge { parts, out }) = args.action {
+        let parts: Vec<&std::path::Path> = parts.iter().map(PathBuf::as_path).collect();
+        let text = crate::sweep::merge(&parts)?;
+        refuse_non_file(&out)?;
+        let rows = text.lines().count() - 1;
+        crate::sweep::replace_file(&out, &text)?;
+        println!(
+            "wrote {} ({rows} teachers from {} parts)",
+            out.display(),
+            parts.len()
+        );
+        return Ok(());
+    }
+    let f = args.run;
+    check_epsilon(f.epsilon)?;
+    let sizes: Vec<usize> = parse_list("--n", &f.n)?;
     let opts = crate::sweep::SweepOptions {
         sizes: sizes.clone(),
-        count,
-        seed,
-        alpha_range,
-        epsilon,
-        dt,
-        progress: !quiet,
+        count: f.count,
+        seed: f.seed,
+        alpha_range: (f.alpha_min, f.alpha_max),
+        epsilon: f.epsilon,
+        dt: f.dt,
+        progress: !f.quiet,
     };
+    let shard = match &f.shard {
+        Some(s) => s.parse()?,
+        None => {
+            crate::sweep::Shard::from_env(|k| std::env::var(k).ok(), f.shards)?.unwrap_or_default()
+        }
+    };
+    refuse_non_file(&f.out)?;
+    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = interrupt.clone();
+    // Already set when a run was started in this process: then Ctrl-C keeps its old meaning.
+    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+    let outcome = crate::sweep::run_to_file(&opts, shard, &f.out, f.resume, &interrupt)?;
+    if outcome.interrupted {
+        return Err(MimicError::SweepInterrupted {
+            done: outcome.rows.len(),
+            total: outcome.total,
+            out: f.out.clone(),
+        });
+    }
+    let rows: Vec<crate::sweep::SweepRow> = outcome.rows.into_iter().map(|(_, r)| r).collect();
+    print!("{}", crate::sweep::table(&rows, &sizes));
+    if !f.quiet {
+        let part = if shard.count > 1 {
+            format!(", shard {}", shard.label())
+        } else {
+            String::new()
+        };
+        let kept = if outcome.resumed > 0 {
+            format!(", {} kept from before", outcome.resumed)
+        } else {
+            String::new()
+        };
+        println!(
+            "wrote {} ({} teachers{part}{kept})",
+            f.out.display(),
+            rows.len()
+        );
+    }
+    Ok(())
+}
+
+/// `--out` must be a regular file or nothing: never a folder, a device, a FIFO or a link.
+fn refuse_non_file(out: &std::path::Path) -> Result<()> {
     if let Ok(meta) = std::fs::symlink_metadata(out)
         && !meta.is_file()
     {
@@ -215,20 +309,6 @@ fn sweep_command(
                 out.display()
             ),
         });
-    }
-    let rows = crate::sweep::sweep(&opts)?;
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    let name = out.file_name().map_or_else(
-        || "sweep.csv".to_string(),
-        |s| s.to_string_lossy().into_owned(),
-    );
-    engine::OutputDir::create(parent)?.write(&name, crate::sweep::rows_csv(&rows).as_bytes())?;
-    print!("{}", crate::sweep::table(&rows, &sizes));
-    if !quiet {
-        println!("wrote {}", out.display());
     }
     Ok(())
 }
@@ -326,26 +406,7 @@ pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
             },
             &registry,
         ),
-        Command::Sweep {
-            n,
-            count,
-            seed,
-            alpha_min,
-            alpha_max,
-            epsilon,
-            dt,
-            out,
-            quiet,
-        } => sweep_command(
-            &n,
-            count,
-            seed,
-            (alpha_min, alpha_max),
-            epsilon,
-            dt,
-            &out,
-            quiet,
-        ),
+        Command::Sweep(args) => sweep_command(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -79,6 +79,16 @@ pub enum MimicError {
         /// Where the outputs are.
         out: PathBuf,
     },
+    /// A sweep was stopped (Ctrl-C, SIGTERM); its finished rows are in its CSV.
+    #[error("interrupted with {done} of {total} teachers finished; their rows are in {}: run the same command with --resume to finish", out.display())]
+    SweepInterrupted {
+        /// Rows in the file.
+        done: usize,
+        /// Rows of this sweep (or shard).
+        total: usize,
+        /// The CSV.
+        out: PathBuf,
+    },
     /// A backend that does not fit the run (its motif count, its rate).
     #[error(transparent)]
     Engine(engine::EngineError),
@@ -134,7 +144,7 @@ impl MimicError {
     /// was interrupted (as a shell reports SIGINT).
     pub fn exit_code(&self) -> u8 {
         match self {
-            MimicError::Interrupted { .. } => 130,
+            MimicError::Interrupted { .. } | MimicError::SweepInterrupted { .. } => 130,
             MimicError::Config { .. }
             | MimicError::Syntax { .. }
             | MimicError::Read { .. }

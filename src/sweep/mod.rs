@@ -1,0 +1,403 @@
+//! `mimic sweep`: Theorem 3 and Theorem 1 over many random teachers, in parallel, on one
+//! machine or split into shards across a cluster's job array; rows are written as they finish.
+
+mod rows;
+mod shard;
+
+pub use rows::{HEADER, merge, parse_row, read_rows, row_line};
+pub use shard::Shard;
+
+use crate::error::{MimicError, Result};
+use engine::{WatchOptions, watch};
+use indicatif::{ProgressBar, ProgressStyle};
+use learning::LearnerConfig;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use wlc::{Couplings, MeasureOptions, Network, Pathway, initial_state, measure_durations};
+
+/// Settings of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOptions {
+    /// Network sizes.
+    pub sizes: Vec<usize>,
+    /// Teachers per size.
+    pub count: usize,
+    /// Base seed: teacher k of size n uses [`derive_seed`]`(seed, n, k)`.
+    pub seed: u64,
+    /// α drawn uniformly from this range.
+    pub alpha_range: (f64, f64),
+    /// ε.
+    pub epsilon: f64,
+    /// Observation step, model units.
+    pub dt: f64,
+    /// Show a progress bar.
+    pub progress: bool,
+}
+
+/// One teacher's outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepRow {
+    /// Size.
+    pub n: usize,
+    /// Seed.
+    pub seed: u64,
+    /// S1 iterations (`None`: never complete).
+    pub iterations: Option<usize>,
+    /// Final W_y = W_x.
+    pub wiring_correct: bool,
+    /// Teacher periods until max |γ − α| < 1e-3.
+    pub periods_to_1e_3: Option<f64>,
+    /// κ estimate.
+    pub kappa: Option<f64>,
+    /// Largest accepted residual.
+    pub max_true_residual: f64,
+    /// Smallest rejected residual.
+    pub min_false_residual: f64,
+}
+
+/// Draw teacher `seed` of size n and let a fresh learner watch it.
+///
+/// # Errors
+/// A teacher that does not cycle (reported, not skipped), or an integration failure.
+pub fn one_teacher(n: usize, seed: u64, opts: &SweepOptions) -> Result<SweepRow> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let pathway = Pathway::random_cycle(n, seed)?;
+    let (lo, hi) = opts.alpha_range;
+    let alpha: Vec<f64> = (0..n).map(|_| rng.random_range(lo..hi)).collect();
+    let gamma0: Vec<f64> = (0..n)
+        .map(|_| rng.random_range(crate::config::GAMMA0_RANGE.0..crate::config::GAMMA0_RANGE.1))
+        .collect();
+    let teacher = Network::new(pathway, Couplings::teacher(alpha)?, opts.epsilon)?;
+    let period = measure_durations(&teacher, &MeasureOptions::default())?.period;
+    let first = rng.random_range(0..n);
+    let cfg = LearnerConfig::new(opts.epsilon, gamma0);
+    let watch_opts = WatchOptions {
+        dt: opts.dt,
+        ..Default::default()
+    };
+    let out = watch(
+        &teacher,
+        &initial_state(n, first, opts.epsilon),
+        cfg,
+        period,
+        &watch_opts,
+    )?;
+    Ok(SweepRow {
+        n,
+        seed,
+        iterations: out.iterations,
+        wiring_correct: out.wiring_correct,
+        periods_to_1e_3: out.periods_to_tol,
+        kappa: out.kappa,
+        max_true_residual: out.max_true_residual,
+        min_false_residual: out.min_false_residual,
+    })
+}
+
+/// The seed of teacher `k` of size `n` in a sweep with base seed `base`:
+/// `mix(mix(base) ⊕ (n·2⁴⁰ + k))` with SplitMix64's finaliser `mix`. `mix` is a bijection of
+/// the 64-bit integers and `n·2⁴⁰ + k` is one-to-one for n < 2²⁴ and k < 2⁴⁰ (the sweep
+/// allows n ≤ 2000 and k < 10⁷), so within a sweep no two teachers share a seed, whatever
+/// `--count` (the earlier `base + 1000·n + k` repeated past 1000 teachers a size).
+///
+/// ```
+/// use mimic::sweep::derive_seed;
+/// let seeds: std::collections::HashSet<u64> =
+///     (3..60).flat_map(|n| (0..2000).map(move |k| derive_seed(0, n, k))).collect();
+/// assert_eq!(seeds.len(), 57 * 2000);
+/// ```
+pub fn derive_seed(base: u64, n: usize, k: u64) -> u64 {
+    fn mix(mut z: u64) -> u64 {
+        z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    mix(mix(base) ^ (((n as u64) << 40) | k))
+}
+
+/// The sweep's teachers, in row order: (n, seed) with seed [`derive_seed`]`(seed, n, k)` for
+/// the k-th teacher of size n, sizes in the order given.
+///
+/// ```
+/// use mimic::sweep::{SweepOptions, derive_seed, teachers};
+/// let opts = SweepOptions { sizes: vec![3, 5], count: 2, seed: 7,
+///     alpha_range: (0.1, 0.9), epsilon: 1e-4, dt: 0.1, progress: false };
+/// assert_eq!(teachers(&opts)[3], (5, derive_seed(7, 5, 1)));
+/// ```
+pub fn teachers(opts: &SweepOptions) -> Vec<(usize, u64)> {
+    opts.sizes
+        .iter()
+        .flat_map(|&n| (0..opts.count as u64).map(move |k| (n, derive_seed(opts.seed, n, k))))
+        .collect()
+}
+
+/// Run every teacher of the sweep on all cores.
+///
+/// # Errors
+/// Bad options or a failed teacher.
+pub fn sweep(opts: &SweepOptions) -> Result<Vec<SweepRow>> {
+    check(opts)?;
+    let jobs = teachers(opts);
+    run_all(opts, jobs)
+}
+
+/// Check a sweep's options: the ranges `mimic sweep`'s flags allow.
+///
+/// # Errors
+/// An α range outside (0, 1), a size below 3, a step outside (0, 1].
+pub fn check(opts: &SweepOptions) -> Result<()> {
+    let (lo, hi) = opts.alpha_range;
+    if !(lo > 0.0 && hi < 1.0 && lo < hi) {
+        return Err(MimicError::Flag {
+            flag: "--alpha-min/--alpha-max",
+            message: format!("({lo}, {hi}) is out of range: allowed 0 < alpha-min < alpha-max < 1"),
+        });
+    }
+    if let Some(&n) = opts.sizes.iter().find(|&&n| n < 3) {
+        return Err(MimicError::Flag {
+            flag: "--n",
+            message: format!("{n} is out of range: allowed sizes 3..=2000"),
+        });
+    }
+    if !(opts.dt >= 1e-3 && opts.dt <= 1.0) {
+        return Err(MimicError::Flag {
+            flag: "--dt",
+            message: format!(
+                "{} is out of range: allowed 1e-3 ≤ dt ≤ 1 model time units (a smaller step multiplies the work without changing what is learned)",
+                engine::output::number(opts.dt)
+            ),
+        });
+    }
+    let teachers = opts.sizes.len() as f64 * opts.count as f64;
+    if !(1..=10_000_000).contains(&opts.count) || teachers > 1e7 {
+        return Err(MimicError::Flag {
+            flag: "--count",
+            message: format!(
+                "{} teachers per size ({teachers:e} in all) is out of range: allowed 1..=10000000 in all",
+                opts.count
+            ),
+        });
+    }
+    if let Some(&n) = opts.sizes.iter().find(|&&n| n > 2000) {
+        return Err(MimicError::Flag {
+            flag: "--n",
+            message: format!("{n} is out of range: allowed sizes 3..=2000"),
+        });
+    }
+    Ok(())
+}
+
+fn run_all(opts: &SweepOptions, jobs: Vec<(usize, u64)>) -> Result<Vec<SweepRow>> {
+    let bar = progress_bar(opts.progress, jobs.len());
+    let rows: Result<Vec<SweepRow>> = jobs
+        .par_iter()
+        .map(|&(n, seed)| {
+            let r = one_teacher(n, seed, opts);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    bar.finish_and_clear();
+    rows
+}
+
+/// The CSV of a whole sweep, one row per teacher in row order (the bytes `mimic sweep` writes).
+pub fn rows_csv(rows: &[SweepRow]) -> String {
+    let mut out = format!("{HEADER}\n");
+    for (job, r) in rows.iter().enumerate() {
+        out.push_str(&row_line(job, r));
+    }
+    out
+}
+
+/// How a sweep written to a file ended.
+#[derive(Debug, Clone)]
+pub struct SweepOutcome {
+    /// Every row in the file, `(job, row)` in row order.
+    pub rows: Vec<(usize, SweepRow)>,
+    /// Rows kept from an earlier, interrupted run (`--resume`).
+    pub resumed: usize,
+    /// Teachers of this sweep (or shard).
+    pub total: usize,
+    /// Stopped by the flag before every teacher was done.
+    pub interrupted: bool,
+}
+
+/// Run this shard's teachers on all cores, appending each row to `out` as it finishes (a
+/// Ctrl-C keeps every finished row); with `resume`, the rows already in `out` are kept and
+/// their teachers skipped. When every teacher is done, `out` is rewritten in row order — the
+/// same bytes whatever the shard split and the thread count.
+///
+/// # Errors
+/// Bad options, a row in `out` that is not one of this sweep's teachers (other options),
+/// a failed teacher, or a file that cannot be written.
+pub fn run_to_file(
+    opts: &SweepOptions,
+    shard: Shard,
+    out: &std::path::Path,
+    resume: bool,
+    interrupt: &std::sync::atomic::AtomicBool,
+) -> Result<SweepOutcome> {
+    use std::io::Write;
+    use std::sync::atomic::Ordering;
+    check(opts)?;
+    let jobs: Vec<(usize, usize, u64)> = teachers(opts)
+        .into_iter()
+        .enumerate()
+        .filter(|(j, _)| shard.owns(*j))
+        .map(|(j, (n, seed))| (j, n, seed))
+        .collect();
+    let mut done = std::collections::BTreeMap::new();
+    if resume && out.exists() {
+        for (job, row) in read_rows(out)?.0 {
+            let ours = jobs
+                .binary_search_by_key(&job, |j| j.0)
+                .is_ok_and(|k| jobs[k].1 == row.n && jobs[k].2 == row.seed);
+            if !ours {
+                return Err(MimicError::Flag {
+                    flag: "--resume",
+                    message: format!(
+                        "{}: teacher {job} (n = {}, seed {}) is not one of this sweep's{}: it was made with other options; resume with the same --n, --count, --seed and --shard",
+                        out.display(),
+                        row.n,
+                        row.seed,
+                        if shard.count > 1 {
+                            format!(" shard {}", shard.label())
+                        } else {
+                            String::new()
+                        }
+                    ),
+                });
+            }
+            done.insert(job, row);
+        }
+    }
+    let resumed = done.len();
+    let write_err = |e: std::io::Error| MimicError::Write {
+        path: out.to_path_buf(),
+        source: e,
+    };
+    // The file as it stands: the header and the rows kept (a line cut short is dropped).
+    let mut text = format!("{HEADER}\n");
+    for (job, row) in &done {
+        text.push_str(&row_line(*job, row));
+    }
+    replace_file(out, &text)?;
+    let file = std::sync::Mutex::new(
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(out)
+            .map_err(write_err)?,
+    );
+    let pending: Vec<&(usize, usize, u64)> =
+        jobs.iter().filter(|j| !done.contains_key(&j.0)).collect();
+    let bar = progress_bar(opts.progress, pending.len());
+    let failed = std::sync::atomic::AtomicBool::new(false);
+    let results: Vec<Result<Option<(usize, SweepRow)>>> = pending
+        .par_iter()
+        .map(|&&(job, n, seed)| {
+            if interrupt.load(Ordering::Relaxed) || failed.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+            let row = one_teacher(n, seed, opts).inspect_err(|_| {
+                failed.store(true, Ordering::Relaxed);
+            })?;
+            let line = row_line(job, &row);
+            let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
+            f.write_all(line.as_bytes()).map_err(write_err)?;
+            bar.inc(1);
+            Ok(Some((job, row)))
+        })
+        .collect();
+    bar.finish_and_clear();
+    for r in results {
+        if let Some((job, row)) = r? {
+            done.insert(job, row);
+        }
+    }
+    let rows: Vec<(usize, SweepRow)> = done.into_iter().collect();
+    let interrupted = rows.len() < jobs.len();
+    if !interrupted {
+        let mut text = format!("{HEADER}\n");
+        for (job, row) in &rows {
+            text.push_str(&row_line(*job, row));
+        }
+        replace_file(out, &text)?;
+    }
+    Ok(SweepOutcome {
+        rows,
+        resumed,
+        total: jobs.len(),
+        interrupted,
+    })
+}
+
+/// Write `text` to `path` whole: a temporary file beside it, then a rename.
+pub(crate) fn replace_file(path: &std::path::Path, text: &str) -> Result<()> {
+    let parent = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    let name = path.file_name().map_or_else(
+        || "sweep.csv".to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    );
+    engine::OutputDir::create(parent)?.write(&name, text.as_bytes())?;
+    Ok(())
+}
+
+fn progress_bar(show: bool, len: usize) -> ProgressBar {
+    let bar = if show {
+        ProgressBar::new(len as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} teachers  {elapsed_precise} (eta {eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+fn stats(mut v: Vec<f64>) -> (f64, f64, f64) {
+    if v.is_empty() {
+        return (f64::NAN, f64::NAN, f64::NAN);
+    }
+    v.sort_by(f64::total_cmp);
+    (v[0], v[v.len() / 2], v[v.len() - 1])
+}
+
+/// The per-size table printed by `mimic sweep`.
+pub fn table(rows: &[SweepRow], sizes: &[usize]) -> String {
+    let mut out = String::from(
+        "| n | teachers | iterations min / median / max | > n−1 iterations | W_y ≠ W_x | periods to 1e-3 min / median / max | max e(true) | min e(false) |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for &n in sizes {
+        let rs: Vec<&SweepRow> = rows.iter().filter(|r| r.n == n).collect();
+        let it = stats(
+            rs.iter()
+                .filter_map(|r| r.iterations.map(|i| i as f64))
+                .collect(),
+        );
+        let over = rs
+            .iter()
+            .filter(|r| r.iterations.is_none_or(|i| i > n - 1))
+            .count();
+        let wrong = rs.iter().filter(|r| !r.wiring_correct).count();
+        let p = stats(rs.iter().filter_map(|r| r.periods_to_1e_3).collect());
+        let t = rs.iter().map(|r| r.max_true_residual).fold(0.0, f64::max);
+        let f = rs
+            .iter()
+            .map(|r| r.min_false_residual)
+            .fold(f64::INFINITY, f64::min);
+        out.push_str(&format!(
+            "| {n} | {} | {} / {} / {} | {over} | {wrong} | {:.2} / {:.2} / {:.2} | {t:.1e} | {f:.1e} |\n",
+            rs.len(), it.0, it.1, it.2, p.0, p.1, p.2
+        ));
+    }
+    out
+}
