@@ -90,7 +90,17 @@ impl EdgeRegression {
         for j in 0..self.sums.len() {
             self.p_total[j] += delta_p[j];
             let g = gamma[j] - self.shift[j];
-            let f = -(-self.p_total[j]).exp_m1();
+            // f = 1 − e^{−P}. A quiescent edge's step adds a tiny δ = ∫p: then
+            // f' = f + (1 − f)(1 − e^{−δ}) with the cubic Taylor polynomial of 1 − e^{−δ} (exact
+            // to rounding for δ < 1e-4) instead of a call to expm1; every other step (each edge
+            // has one per period, when its neurons hand over) recomputes f from P.
+            let d = delta_p[j];
+            let f = if d.abs() < 1e-4 {
+                let fa = self.last_f[j];
+                fa + (1.0 - fa) * (d * (1.0 - d * (0.5 - d / 6.0)))
+            } else {
+                -(-self.p_total[j]).exp_m1()
+            };
             let (ga, fa) = (self.last_g[j], self.last_f[j]);
             let s = &mut self.sums[j];
             s[0] += w * (ga + g);

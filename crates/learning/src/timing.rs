@@ -39,6 +39,27 @@ pub fn phi(z: f64) -> f64 {
     }
 }
 
+/// `(e^{−z}, φ(z))` of one step. Most edges are quiescent (both neurons near ε, so
+/// z = ∫p ~ h ε²): for |z| < 1e-4 their Taylor polynomials to z³ are exact to the last bit
+/// (the next terms, z⁴/24 and z⁴/120, are below 5e-18), and spare the two transcendental calls
+/// that dominated the learner's per-sample cost.
+///
+/// ```
+/// let (d, w) = learning::timing::decay_and_phi(3e-5);
+/// assert!((d - (-3e-5f64).exp()).abs() <= f64::EPSILON);
+/// assert!((w - learning::timing::phi(3e-5)).abs() <= f64::EPSILON);
+/// ```
+#[inline]
+pub fn decay_and_phi(z: f64) -> (f64, f64) {
+    if z.abs() < 1e-4 {
+        let decay = 1.0 - z * (1.0 - z * (0.5 - z / 6.0));
+        let weight = 1.0 - z * (0.5 - z * (1.0 / 6.0 - z / 24.0));
+        (decay, weight)
+    } else {
+        ((-z).exp(), phi(z))
+    }
+}
+
 /// The state of the timing rule: γ and the per-edge sample values of the last observation.
 ///
 /// ```
@@ -104,7 +125,8 @@ impl TimingRule {
             let i = sigma[j];
             let dp = 0.5 * h * (pa[j] + pb[j]);
             let da = 0.5 * h * (ga[j] + gb[j]) - (x[i] - x_last[i]);
-            self.gamma[j] = self.gamma[j] * (-dp).exp() + da * phi(dp);
+            let (decay, weight) = decay_and_phi(dp);
+            self.gamma[j] = self.gamma[j] * decay + da * weight;
             delta_p[j] = dp;
         }
         *t_last = t;
@@ -115,5 +137,23 @@ impl TimingRule {
     pub fn observe(&mut self, sigma: &[usize], t: f64, x: &[f64]) {
         let mut dp = vec![0.0; self.gamma.len()];
         self.observe_into(sigma, t, x, &mut dp);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Taylor branch agrees with the transcendental one to a couple of ulps on both sides
+    /// of the switch-over, for z of either sign (γ's step uses z ≥ 0; the bound holds anyway).
+    #[test]
+    fn the_small_step_branch_is_exact_to_rounding() {
+        for k in -1000..=1000 {
+            let z = 1e-4 * k as f64 / 1000.0 * 0.999_999;
+            let (d, w) = decay_and_phi(z);
+            assert!((d - (-z).exp()).abs() <= 2.0 * f64::EPSILON, "e^-z at {z}");
+            assert!((w - phi(z)).abs() <= 2.0 * f64::EPSILON, "φ at {z}");
+        }
+        assert_eq!(decay_and_phi(0.5), ((-0.5f64).exp(), phi(0.5)));
     }
 }
