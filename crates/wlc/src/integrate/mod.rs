@@ -705,9 +705,14 @@ impl<S: LogSystem> Solver<S> {
         self.dense_map(t, out, |u| u);
     }
 
-    /// `x(t) = exp(u(t))` from the dense output into `out`.
+    /// `x(t) = exp(u(t))` from the dense output into `out`, with the right-hand side's
+    /// branch-free `exp` (3 ulp, [`crate::fastexp`]) so that the loop vectorises: sampling all
+    /// n neurons at every observation was a fifth of a large sweep's time with libm's `exp`.
     pub fn dense_x(&self, t: f64, out: &mut [f64]) {
-        self.dense_map(t, out, f64::exp);
+        self.dense_map(t, out, |u| u);
+        for v in out.iter_mut() {
+            *v = crate::fastexp::exp(*v);
+        }
     }
 
     fn dense_map(&self, t: f64, out: &mut [f64], f: impl Fn(f64) -> f64) {
