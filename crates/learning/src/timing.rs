@@ -78,6 +78,8 @@ pub struct TimingRule {
     last: Option<(f64, Vec<f64>)>,
     p: [Vec<f64>; 2],
     g: [Vec<f64>; 2],
+    // The σ under which p[1] and g[1] (the last sample's terms) were computed; empty before.
+    cached_sigma: Vec<usize>,
 }
 
 impl TimingRule {
@@ -91,6 +93,7 @@ impl TimingRule {
             last: None,
             p: z(),
             g: z(),
+            cached_sigma: Vec::new(),
         }
     }
 
@@ -114,12 +117,20 @@ impl TimingRule {
             return;
         };
         let h = t - *t_last;
-        // Both ends under the current σ (it may have changed since the last sample).
+        // Both ends under the current σ: the last sample's values serve again as this step's
+        // start unless σ changed since (a rewiring between two samples).
         let [pa, pb] = &mut self.p;
         let [ga, gb] = &mut self.g;
-        p_terms(sigma, x_last, pa);
+        if self.cached_sigma.as_slice() == sigma {
+            std::mem::swap(pa, pb);
+            std::mem::swap(ga, gb);
+        } else {
+            p_terms(sigma, x_last, pa);
+            drive_terms(sigma, x_last, self.epsilon, ga);
+            self.cached_sigma.clear();
+            self.cached_sigma.extend_from_slice(sigma);
+        }
         p_terms(sigma, x, pb);
-        drive_terms(sigma, x_last, self.epsilon, ga);
         drive_terms(sigma, x, self.epsilon, gb);
         for j in 0..self.gamma.len() {
             let i = sigma[j];

@@ -725,8 +725,9 @@ impl<S: LogSystem> Solver<S> {
         self.ensure_dense();
         let dense = self.dense.borrow();
         let s = (t - self.t_prev) / self.h_prev;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = f(evaluate(&dense.coefficients, i, s));
+        evaluate_all(&dense.coefficients, s, out);
+        for o in out.iter_mut() {
+            *o = f(*o);
         }
     }
 
@@ -766,6 +767,24 @@ fn evaluate(c: &[Vec<f64>], i: usize, s: f64) -> f64 {
         acc = c[j][i] + factor * acc;
     }
     c[0][i] + s * acc
+}
+
+/// [`evaluate`] for every component at once, one pass over each coefficient vector, so that
+/// the loops vectorise (the same operations in the same order: the same bits).
+fn evaluate_all(c: &[Vec<f64>], s: f64, out: &mut [f64]) {
+    let s1 = 1.0 - s;
+    let m = c.len();
+    let n = out.len();
+    out.copy_from_slice(&c[m - 1][..n]);
+    for j in (1..m - 1).rev() {
+        let factor = if j % 2 == 1 { s1 } else { s };
+        for (o, &cj) in out.iter_mut().zip(&c[j][..n]) {
+            *o = cj + factor * *o;
+        }
+    }
+    for (o, &c0) in out.iter_mut().zip(&c[0][..n]) {
+        *o = c0 + s * *o;
+    }
 }
 
 fn check_state(x0: &[f64], n: usize) -> Result<()> {
