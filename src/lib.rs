@@ -23,6 +23,7 @@
 // `!(v > 0.0)` is deliberate throughout: unlike `v <= 0.0` it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod activity;
 pub mod cli;
 pub mod command;
 pub mod config;

@@ -36,11 +36,19 @@ impl Teacher {
                 None,
             ),
             TeacherRhythm::Durations(d) => {
+                // A recorded activity was made by a network of the config's ε and time scale
+                // (1 s per unit unless given): its α is calibrated at that scale, not a free one.
+                let scale = match cfg.teacher {
+                    crate::config::TeacherInput::Activity { .. } => {
+                        Some(cfg.time_scale_s.unwrap_or(DEFAULT_TIME_SCALE_S))
+                    }
+                    _ => cfg.time_scale_s,
+                };
                 let c = calibrate(
                     &pathway,
                     d,
                     cfg.epsilon,
-                    cfg.time_scale_s,
+                    scale,
                     &CalibrateOptions::default(),
                 )
                 .map_err(|e| match e {

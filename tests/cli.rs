@@ -859,3 +859,124 @@ fn a_third_party_backend_runs_from_toml_with_every_output() {
         stderr(&o).contains("\"led\" is not a backend: allowed \"robot\", \"audio\", \"none\"")
     );
 }
+
+/// `[teacher] activity`: an earlier run's `activity.csv` is learned like the simulated teacher
+/// (paper Fig. 4's 13 neurons: the same 5 iterations), and every bad file is named with its line.
+#[test]
+fn a_recorded_activity_is_learned_and_bad_ones_are_refused() {
+    let dir = temp_dir("activity");
+    let first = run_ok(
+        "configs/fig2-six-neurons.toml",
+        "activity-src",
+        &["--quiet", "--periods", "14"],
+    );
+    std::fs::copy(first.join("activity.csv"), dir.join("x.csv")).unwrap();
+    let fig2 = summary(&first);
+    std::fs::write(
+        dir.join("learn.toml"),
+        "[network]\nepsilon = 1e-4\n[teacher]\nactivity = \"x.csv\"\n[learner]\nseed = 3\n[run]\nperiods = 14\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = mimic(&[
+        "run",
+        dir.join("learn.toml").to_str().unwrap(),
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    assert_eq!(s["recording"]["heard_order"], fig2["teacher"]["order"]);
+    assert_eq!(s["learner"]["order"], fig2["teacher"]["order"]);
+    assert_eq!(s["rewiring"]["converged"], true);
+    let gamma: Vec<f64> = serde_json::from_value(s["learner"]["gamma"].clone()).unwrap();
+    let alpha: Vec<f64> = serde_json::from_value(fig2["teacher"]["alpha"].clone()).unwrap();
+    let err = gamma
+        .iter()
+        .zip(&alpha)
+        .map(|(g, a)| (g - a).abs())
+        .fold(0.0, f64::max);
+    assert!(err < 1e-3, "γ {gamma:?} against α {alpha:?}");
+
+    // Bad files: each refused by `mimic check` with the file, the line and what is wrong.
+    let good = std::fs::read_to_string(dir.join("x.csv")).unwrap();
+    let lines: Vec<&str> = good.lines().collect();
+    let with_line = |k: usize, text: &str| {
+        let mut l = lines.clone();
+        l[k] = text;
+        l.join("\n") + "\n"
+    };
+    let t_of = |k: usize| lines[k].split(',').next().unwrap().to_string();
+    let rest_of = |k: usize| lines[k].split_once(',').unwrap().1.to_string();
+    let cases: Vec<(String, String)> = vec![
+        (
+            with_line(
+                5,
+                &format!("{},NaN,{}", t_of(5), rest_of(5).split_once(',').unwrap().1),
+            ),
+            "bad.csv:6: x1 = \"NaN\" is not a finite number".into(),
+        ),
+        (
+            with_line(5, &format!("{},{}", t_of(3), rest_of(5))),
+            format!(
+                "bad.csv:6: t = {} does not come after the previous t = {}",
+                t_of(3),
+                t_of(4)
+            ),
+        ),
+        (
+            with_line(5, &format!("{},{}", t_of(7), rest_of(5))),
+            format!("bad.csv:6: t jumps from {} to {}", t_of(4), t_of(7)),
+        ),
+        (
+            with_line(5, "0.25,0.5"),
+            "bad.csv:6: has 2 columns, expected 7 (t and x1…x6)".into(),
+        ),
+        (
+            lines[..lines.len() / 8].join("\n") + "\n",
+            "fewer than two periods of its 6 motifs".into(),
+        ),
+        (
+            "t,x1,x2,x3\n0,1,0,0\n0.1,1,0,0\n0.2,0,1,0\n0.3,0,1,0\n0.4,1,0,0\n".into(),
+            "motif 3 is never on (x3 is never the largest)".into(),
+        ),
+        (
+            "time,a,b\n0,1,0\n".into(),
+            "bad.csv:1: the header is \"time,a,b\": expected t,x1,x2,…,xn with n ≥ 3".into(),
+        ),
+    ];
+    for (csv, want) in &cases {
+        std::fs::write(dir.join("bad.csv"), csv).unwrap();
+        std::fs::write(
+            dir.join("bad.toml"),
+            "[teacher]\nactivity = \"bad.csv\"\n[learner]\nseed = 1\n",
+        )
+        .unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_mimic"))
+            .args(["check", "bad.toml"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{want}: {}", stderr(&o));
+        assert!(stderr(&o).contains("teacher.activity"), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains(want.as_str()),
+            "want {want}\ngot {}",
+            stderr(&o)
+        );
+    }
+    // A backend with another number of motifs than the file's columns.
+    std::fs::write(dir.join("bad.toml"), "[teacher]\nactivity = \"x.csv\"\n[backend]\nkind = \"audio\"\n[[backend.motifs]]\nkind = \"tone\"\nhz = 440\n").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_mimic"))
+        .args(["check", "bad.toml"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("has 1 entries but the order has 6 motifs"),
+        "{}",
+        stderr(&o)
+    );
+}

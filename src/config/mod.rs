@@ -44,7 +44,7 @@ const HINTS: &[(&str, &str)] = &[
     ("network.time_scale_s", "seconds per model time unit > 0"),
     (
         "teacher",
-        "[teacher] with order and alpha or durations_s, or recording",
+        "[teacher] with order and alpha or durations_s, or recording, or activity",
     ),
     (
         "teacher.order",
@@ -53,6 +53,7 @@ const HINTS: &[(&str, &str)] = &[
     ("teacher.alpha", "one number in (0, 1) per motif"),
     ("teacher.durations_s", "one duration > 0 s per motif"),
     ("teacher.recording", "a file name"),
+    ("teacher.activity", "a CSV file name (header t,x1,…,xn)"),
     (
         "learner",
         "[learner] with seed, gamma0, initial_order, observe, sample_rate_hz, noise",
@@ -101,6 +102,15 @@ pub enum TeacherInput {
         file: PathBuf,
         /// Where the config names it.
         location: Location,
+    },
+    /// `teacher.activity`: an activity x(t) recorded elsewhere, read when the run starts.
+    Activity {
+        /// The CSV, relative to the working directory.
+        file: PathBuf,
+        /// Where the config names it.
+        location: Location,
+        /// Its activity columns (from the header).
+        n: usize,
     },
 }
 
@@ -245,18 +255,35 @@ impl Config {
         let raw: RawConfig = toml::from_str(text).map_err(|e| src.syntax_with(&e, HINTS))?;
         let (epsilon, time_scale_s) = sections::network(&src, raw.network.as_ref())?;
         let recording = raw.teacher.get_ref().recording.as_ref();
-        let teacher = match recording {
-            None => TeacherInput::Given(sections::teacher(&src, &raw.teacher)?),
-            Some(rec) => {
-                sections::no_rhythm_with_recording(&src, &raw.teacher, rec)?;
+        let activity = raw.teacher.get_ref().activity.as_ref();
+        let teacher = match (recording, activity) {
+            (None, None) => TeacherInput::Given(sections::teacher(&src, &raw.teacher)?),
+            (Some(rec), _) => {
+                sections::no_rhythm_with_recording(&src, &raw.teacher, rec, "teacher.recording")?;
                 TeacherInput::Recording {
                     file: src.resolve(rec.get_ref()),
                     location: src.locate(rec.span().start),
                 }
             }
+            (None, Some(act)) => {
+                sections::no_rhythm_with_recording(&src, &raw.teacher, act, "teacher.activity")?;
+                let file = src.resolve(act.get_ref());
+                let n = match crate::activity::motif_count(&file) {
+                    Ok(n) => n,
+                    Err(message) => {
+                        return Ok(src.error(act.span(), "teacher.activity", message)?);
+                    }
+                };
+                TeacherInput::Activity {
+                    file,
+                    location: src.locate(act.span().start),
+                    n,
+                }
+            }
         };
         let given_n = match &teacher {
             TeacherInput::Given(t) => Some(t.order.len()),
+            TeacherInput::Activity { n, .. } => Some(*n),
             TeacherInput::Recording { .. } => None,
         };
         let backend = match &raw.backend {
@@ -265,6 +292,7 @@ impl Config {
         };
         let n = match (&teacher, &backend) {
             (TeacherInput::Given(t), _) => t.order.len(),
+            (TeacherInput::Activity { n, .. }, _) => *n,
             (TeacherInput::Recording { .. }, Some(b)) if registry.reads_recordings(&b.kind) => {
                 b.backend.motif_count()
             }
@@ -295,7 +323,12 @@ impl Config {
             )?);
         }
         let learner = match &raw.learner {
-            Some(l) => Some(sections::learner(&src, l, n, recording.is_some())?),
+            Some(l) => Some(sections::learner(
+                &src,
+                l,
+                n,
+                recording.is_some() || activity.is_some(),
+            )?),
             None => None,
         };
         let run = sections::run(&src, raw.run.as_ref())?;
@@ -319,6 +352,7 @@ impl Config {
     pub fn n(&self) -> usize {
         match (&self.teacher, &self.backend) {
             (TeacherInput::Given(t), _) => t.order.len(),
+            (TeacherInput::Activity { n, .. }, _) => *n,
             (TeacherInput::Recording { .. }, Some(b)) => b.backend.motif_count(),
             (TeacherInput::Recording { .. }, None) => 0,
         }
@@ -336,6 +370,24 @@ impl Config {
                 teacher: t.clone(),
                 heard: None,
             }),
+            TeacherInput::Activity { file, location, n } => {
+                let located = |message: String| MimicError::Config {
+                    location: location.clone(),
+                    key: "teacher.activity".into(),
+                    message,
+                };
+                let heard = crate::activity::read(file, *n).map_err(located)?;
+                let order: Vec<i64> = heard.order.iter().map(|&j| j as i64).collect();
+                let pathway = Pathway::from_order(&order).map_err(|e| located(e.to_string()))?;
+                Ok(Prepared {
+                    teacher: TeacherConfig {
+                        order: heard.order.clone(),
+                        pathway,
+                        rhythm: TeacherRhythm::Durations(heard.durations_s.clone()),
+                    },
+                    heard: Some(heard),
+                })
+            }
             TeacherInput::Recording { file, location } => {
                 let located = |message: String| MimicError::Config {
                     location: location.clone(),

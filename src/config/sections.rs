@@ -48,6 +48,7 @@ pub(super) struct RawTeacher {
     alpha: Option<Spanned<Vec<Spanned<f64>>>>,
     durations_s: Option<Spanned<Vec<Spanned<f64>>>>,
     pub(super) recording: Option<Spanned<String>>,
+    pub(super) activity: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -165,11 +166,13 @@ pub(super) fn teacher(src: &Source<'_>, raw: &Spanned<RawTeacher>) -> Result<Tea
     })
 }
 
-/// A recorded teacher's order and durations are heard, not given.
+/// A recorded teacher's order and durations are read from the recording, not given; and a
+/// teacher is one recording, of one kind (`key`: `teacher.recording` or `teacher.activity`).
 pub(super) fn no_rhythm_with_recording(
     src: &Source<'_>,
     raw: &Spanned<RawTeacher>,
     rec: &Spanned<String>,
+    key_of_rec: &str,
 ) -> Result<()> {
     let t = raw.get_ref();
     for (key, set) in [
@@ -178,8 +181,15 @@ pub(super) fn no_rhythm_with_recording(
         ("teacher.durations_s", t.durations_s.is_some()),
     ] {
         if set {
-            return Ok(src.error(rec.span(), key, "not allowed with teacher.recording: the order and durations are heard from the recording")?);
+            return Ok(src.error(rec.span(), key, format!("not allowed with {key_of_rec}: the order and durations are read from the recording"))?);
         }
+    }
+    if t.recording.is_some() && t.activity.is_some() {
+        return Ok(src.error(
+            rec.span(),
+            "teacher.activity",
+            "not allowed with teacher.recording: a teacher is one recording, either a sound (recording) or an activity x(t) (activity)",
+        )?);
     }
     Ok(())
 }
@@ -238,7 +248,7 @@ pub(super) fn learner(
             return Ok(src.error(
                 span,
                 "learner.observe",
-                "\"recording\" needs teacher.recording = \"file.wav\"",
+                "\"recording\" needs a recorded teacher: teacher.recording = \"file.wav\" or teacher.activity = \"x.csv\"",
             )?);
         }
         (Some("state"), true) => {

@@ -1,0 +1,284 @@
+//! `[teacher] activity = "x.csv"`: a WLC activity x(t) recorded elsewhere (another simulator,
+//! an earlier `mimic run`'s `activity.csv`), watched by the learner exactly as it watches a
+//! simulated teacher's.
+//!
+//! The file: a header `t,x1,…,xn` (n ≥ 3), then one row per sample, t in seconds, evenly spaced
+//! and increasing, every value a finite number. Which neuron is on is read from the largest x
+//! (with a small hysteresis, so that two neurons crossing near 1/2 do not flicker); the order is
+//! the cycle those switches follow, the durations the mean on-times of the complete ones.
+
+use engine::plugin::{HeardRecording, HeardSegment, Listening};
+use std::path::Path;
+use wlc::ActivityTrace;
+
+/// A neuron takes over only once it leads the current one by this much activity.
+const HYSTERESIS: f64 = 0.02;
+
+/// The motif count of an activity file, from its header alone (the config needs n before the
+/// run reads the rows).
+///
+/// # Errors
+/// A file that cannot be read or whose header is not `t,x1,…,xn` with n ≥ 3, in words that
+/// name the file.
+pub fn motif_count(path: &Path) -> Result<usize, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    header(path, text.lines().next().unwrap_or(""))
+}
+
+fn header(path: &Path, line: &str) -> Result<usize, String> {
+    let cells: Vec<&str> = line.trim().split(',').map(str::trim).collect();
+    let n = cells.len().saturating_sub(1);
+    let expected = (1..=n.max(3)).map(|j| format!("x{j}"));
+    let ok = cells.first() == Some(&"t")
+        && n >= 3
+        && cells[1..].iter().zip(expected).all(|(c, e)| *c == e);
+    if ok {
+        Ok(n)
+    } else {
+        Err(format!(
+            "{}:1: the header is {:?}: expected t,x1,x2,…,xn with n ≥ 3 (t in seconds)",
+            path.display(),
+            line.trim()
+        ))
+    }
+}
+
+/// Read an activity file recorded at `n` neurons into what the learner watches.
+///
+/// ```
+/// // Three neurons taking turns, 2 s each, sampled at 10 Hz for 8 periods.
+/// let mut text = String::from("t,x1,x2,x3\n");
+/// for k in 0..480 {
+///     let t = k as f64 * 0.1;
+///     let on = (k / 20) % 3;
+///     let x: Vec<String> = (0..3).map(|j| if j == on { "0.99" } else { "0.005" }.into()).collect();
+///     text.push_str(&format!("{t},{}\n", x.join(",")));
+/// }
+/// let path = std::env::temp_dir().join("mimic-doc-activity.csv");
+/// std::fs::write(&path, text).unwrap();
+/// let heard = mimic::activity::read(&path, 3).unwrap();
+/// assert_eq!(heard.order, vec![1, 2, 3]);
+/// assert!(heard.durations_s.iter().all(|d| (d - 2.0).abs() < 1e-9));
+/// ```
+///
+/// # Errors
+/// A value that is not a finite number, time that does not advance evenly (a gap, a step
+/// back), a row with another number of columns, a neuron that is never on, switches that do
+/// not follow one cycle, fewer than two complete periods; each names the file and the line.
+pub fn read(path: &Path, n: usize) -> Result<HeardRecording, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let found = header(path, lines.next().unwrap_or(""))?;
+    if found != n {
+        return Err(format!(
+            "{}:1: has {found} activity columns but the config has {n} motifs",
+            path.display()
+        ));
+    }
+    let at = |line: usize, what: String| format!("{}:{line}: {what}", path.display());
+    let mut trace = ActivityTrace::default();
+    for (k, line) in lines.enumerate() {
+        let line_no = k + 2;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        if cells.len() != n + 1 {
+            return Err(at(
+                line_no,
+                format!(
+                    "has {} columns, expected {} (t and x1…x{n})",
+                    cells.len(),
+                    n + 1
+                ),
+            ));
+        }
+        let mut values = Vec::with_capacity(n + 1);
+        for (c, cell) in cells.iter().enumerate() {
+            let name = if c == 0 {
+                "t".to_string()
+            } else {
+                format!("x{c}")
+            };
+            match cell.parse::<f64>() {
+                Ok(v) if v.is_finite() => values.push(v),
+                _ => {
+                    return Err(at(
+                        line_no,
+                        format!("{name} = {cell:?} is not a finite number"),
+                    ));
+                }
+            }
+        }
+        trace.t.push(values[0]);
+        trace.x.push(values[1..].to_vec());
+        check_time(&trace.t, line_no).map_err(|m| at(line_no, m))?;
+    }
+    if trace.t.len() < 3 {
+        return Err(format!(
+            "{}: has {} samples: a recorded activity needs at least two periods of samples",
+            path.display(),
+            trace.t.len()
+        ));
+    }
+    let h = (trace.t[trace.t.len() - 1] - trace.t[0]) / (trace.t.len() - 1) as f64;
+    let segments = winners(&trace);
+    let (order, durations_s) =
+        cycle(&segments, n).map_err(|m| format!("{}: {m}", path.display()))?;
+    Ok(HeardRecording {
+        file: path.to_path_buf(),
+        order,
+        durations_s,
+        frame_rate_hz: 1.0 / h,
+        segments,
+        glide_s: 0.0,
+        listening: Listening::Activity,
+        why: "a recorded activity x(t): the learner watches it as it watches a simulated teacher's"
+            .into(),
+        sample_rate_hz: (1.0 / h).round() as u32,
+        trace,
+    })
+}
+
+/// The last sample's time against the ones before: increasing, at the spacing of the first
+/// step (to 1e-6 of it, what a CSV's decimal times keep).
+fn check_time(t: &[f64], _line: usize) -> Result<(), String> {
+    let k = t.len();
+    if k < 2 {
+        return Ok(());
+    }
+    let (prev, now) = (t[k - 2], t[k - 1]);
+    if now <= prev {
+        return Err(format!(
+            "t = {now} does not come after the previous t = {prev}: time must increase"
+        ));
+    }
+    let h = t[1] - t[0];
+    if ((now - prev) - h).abs() > 1e-6 * h.max(1e-9) + 1e-9 * now.abs() {
+        return Err(format!(
+            "t jumps from {prev} to {now}: samples must be evenly spaced ({h} s apart, as the first two); a gap or an uneven step"
+        ));
+    }
+    Ok(())
+}
+
+/// The runs of the neuron that is on. A switch is detected with the hysteresis and dated where
+/// the two activities cross, by linear interpolation between the samples around the crossing
+/// (so the on-times do not depend on the sampling grid to first order).
+fn winners(trace: &ActivityTrace) -> Vec<HeardSegment> {
+    let mut segments = Vec::new();
+    let Some(first) = trace.x.first() else {
+        return segments;
+    };
+    let mut on = argmax(first);
+    let mut start = trace.t[0];
+    for (k, x) in trace.x.iter().enumerate() {
+        let lead = argmax(x);
+        if lead != on && x[lead] > x[on] + HYSTERESIS {
+            let gap = |m: usize| trace.x[m][lead] - trace.x[m][on];
+            let mut m = k;
+            while m > 0 && gap(m) > 0.0 {
+                m -= 1;
+            }
+            let at = if gap(m) > 0.0 {
+                trace.t[m]
+            } else {
+                let (a, b) = (gap(m), gap(m + 1));
+                trace.t[m] + (trace.t[m + 1] - trace.t[m]) * (-a / (b - a))
+            };
+            let at = at.max(start);
+            segments.push(HeardSegment {
+                motif: on,
+                start_s: start,
+                end_s: at,
+            });
+            (on, start) = (lead, at);
+        }
+    }
+    segments.push(HeardSegment {
+        motif: on,
+        start_s: start,
+        end_s: *trace.t.last().unwrap_or(&start),
+    });
+    segments
+}
+
+fn argmax(x: &[f64]) -> usize {
+    (0..x.len())
+        .max_by(|&a, &b| x[a].total_cmp(&x[b]))
+        .unwrap_or(0)
+}
+
+/// The cycle the runs follow (1-based, from motif 1) and the mean on-time of each motif over
+/// its complete runs (the first and the last run are cut by the recording's ends).
+fn cycle(segments: &[HeardSegment], n: usize) -> Result<(Vec<usize>, Vec<f64>), String> {
+    let mut next: Vec<Option<(usize, f64)>> = vec![None; n];
+    for w in segments.windows(2) {
+        let (a, b) = (w[0].motif, w[1].motif);
+        match next[a] {
+            None => next[a] = Some((b, w[1].start_s)),
+            Some((seen, when)) if seen != b => {
+                return Err(format!(
+                    "the switches follow no single cycle: after motif {} came motif {} (t = {when} s) and motif {} (t = {} s)",
+                    a + 1,
+                    seen + 1,
+                    b + 1,
+                    w[1].start_s
+                ));
+            }
+            _ => {}
+        }
+    }
+    if let Some(j) = (0..n).find(|&j| !segments.iter().any(|s| s.motif == j)) {
+        return Err(format!(
+            "motif {} is never on (x{} is never the largest): a recorded activity must show every motif",
+            j + 1,
+            j + 1
+        ));
+    }
+    let mut order = vec![1usize];
+    let mut j = 0;
+    while order.len() < n {
+        match next[j] {
+            Some((k, _)) if k != 0 => {
+                order.push(k + 1);
+                j = k;
+            }
+            _ => {
+                return Err(format!(
+                    "the switches do not pass through all {n} motifs in one cycle (from motif 1: {})",
+                    crate::summary::order_text(&order)
+                ));
+            }
+        }
+    }
+    if next[j].map(|(k, _)| k) != Some(0) {
+        return Err(format!(
+            "the switches do not return to motif 1 after {}",
+            crate::summary::order_text(&order)
+        ));
+    }
+    let complete = &segments[1..segments.len() - 1];
+    let periods = complete.len() / n;
+    if periods < 2 {
+        let span = segments.last().map_or(0.0, |s| s.end_s) - segments[0].start_s;
+        return Err(format!(
+            "shows {} complete on-times over {span:.3} s, fewer than two periods of its {n} motifs: a recorded activity needs at least two periods",
+            complete.len()
+        ));
+    }
+    let mut sum = vec![0.0; n];
+    let mut count = vec![0usize; n];
+    for s in complete {
+        sum[s.motif] += s.end_s - s.start_s;
+        count[s.motif] += 1;
+    }
+    let durations = sum
+        .iter()
+        .zip(&count)
+        .map(|(s, &c)| s / c.max(1) as f64)
+        .collect();
+    Ok((order, durations))
+}
