@@ -30,6 +30,7 @@ pub mod config;
 pub mod drive;
 pub mod error;
 pub mod figures;
+pub mod learned;
 pub mod metrics;
 pub mod plan;
 #[cfg(feature = "playback")]

@@ -8,8 +8,8 @@ use crate::figures::{self, TimeUnit};
 use crate::recorder::{Progress, Recorder, Series, SeriesCsv};
 use crate::staging::Staging;
 use crate::summary::{
-    ConfigEcho, NetworkSummary, RecordingSummary, Summary, TeacherSummary, TimingSummary,
-    learned_sections, order_text,
+    ConfigEcho, LearnedConfig, NetworkSummary, RecordingSummary, Summary, TeacherSummary,
+    TimingSummary, learned_sections, order_text,
 };
 use crate::teacher::Teacher;
 use engine::plugin::{Listening, RunFacts, StageSetup};
@@ -176,6 +176,21 @@ pub fn run_observed(
             own.finish(&mut dir)?;
         }
         outputs.write_learner_figures(&mut dir, l, &ts)?;
+        summary.learned_config = Some(
+            match crate::learned::of_summary(cfg, &ls, teacher.time_scale_s) {
+                Ok(text) => {
+                    dir.write("learned.toml", text.as_bytes())?;
+                    LearnedConfig {
+                        file: Some("learned.toml".into()),
+                        why: None,
+                    }
+                }
+                Err(why) => LearnedConfig {
+                    file: None,
+                    why: Some(why),
+                },
+            },
+        );
         (summary.learner, summary.rewiring, summary.timing) = (Some(ls), Some(rs), Some(ts));
     }
     if let Some(st) = stage {
@@ -307,6 +322,7 @@ impl Outputs<'_> {
             backend: serde_json::Map::new(),
             backend_report: Vec::new(),
             recording: self.prepared.heard.as_ref().map(RecordingSummary::of),
+            learned_config: None,
             stopped: self.outcome.stop.name().to_string(),
             stopped_at_s: self.outcome.t_end_s,
             periods: cfg.run.periods,

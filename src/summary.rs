@@ -92,6 +92,10 @@ pub struct Summary {
     /// What was heard in `teacher.recording`, and which way the learner learned from it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub recording: Option<RecordingSummary>,
+    /// With a learner: `learned.toml`, the learned pattern as a config to render, or why there
+    /// is none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub learned_config: Option<LearnedConfig>,
     /// Why the run stopped: `periods_done`, `end_of_recording`, `interrupted`.
     pub stopped: String,
     /// The time of behaviour the run reached, s.
@@ -193,6 +197,16 @@ pub struct SegmentSummary {
     pub start_s: f64,
     /// End, s.
     pub end_s: f64,
+}
+
+/// The `learned_config` section of `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct LearnedConfig {
+    /// `"learned.toml"`, or `null` when the learner had nothing to render yet.
+    pub file: Option<String>,
+    /// Why there is no file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub why: Option<String>,
 }
 
 /// The `recording` section of `summary.json`.

@@ -611,6 +611,89 @@ fn audio_melody_copies_order_and_rhythm_and_writes_wavs() {
     );
 }
 
+/// `learned.toml` renders what the learner learned: the melody played from it and heard back
+/// has the teacher's order and durations within 1 %; with other sounds in its `[backend]` it
+/// renders the same rhythm with them.
+#[test]
+fn learned_toml_renders_the_learned_melody() {
+    let out = run_ok("configs/audio-melody.toml", "learned-melody", &["--quiet"]);
+    let s = summary(&out);
+    assert_eq!(s["learned_config"]["file"], "learned.toml");
+    let learned = std::fs::read_to_string(out.join("learned.toml")).unwrap();
+    let teacher: Vec<f64> = serde_json::from_value(s["teacher"]["durations_s"].clone()).unwrap();
+    let table_at = learned.find("\n[backend]\n").unwrap() + 1;
+    let backend = &learned[table_at..];
+    let hear = |wav: &Path, backend: &str, name: &str| -> serde_json::Value {
+        let dir = temp_dir(name);
+        let cfg = dir.join("hear.toml");
+        std::fs::write(
+            &cfg,
+            format!(
+                "[teacher]\nrecording = {:?}\n\n{backend}",
+                wav.display().to_string()
+            ),
+        )
+        .unwrap();
+        let o = mimic(&[
+            "run",
+            cfg.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            dir.join("o").to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        summary(&dir.join("o"))["recording"].clone()
+    };
+    for (name, backend) in [
+        ("learned-tones", backend.to_string()),
+        // The same pattern with other sounds: every tone an octave up.
+        ("learned-octave", octave_up(backend)),
+    ] {
+        let rendered = temp_dir(&format!("{name}-render"));
+        let cfg = rendered.join("learned.toml");
+        let head = &learned[..table_at];
+        std::fs::write(&cfg, format!("{head}{backend}")).unwrap();
+        let o = mimic(&[
+            "render",
+            cfg.to_str().unwrap(),
+            "--quiet",
+            "--out",
+            rendered.join("o").to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let heard = hear(
+            &rendered.join("o").join("teacher.wav"),
+            &backend,
+            &format!("{name}-hear"),
+        );
+        assert_eq!(
+            heard["heard_order"],
+            serde_json::json!([1, 4, 2, 6, 3, 5]),
+            "{name}"
+        );
+        let d: Vec<f64> = serde_json::from_value(heard["heard_durations_s"].clone()).unwrap();
+        for (got, want) in d.iter().zip(&teacher) {
+            assert!(
+                (got / want - 1.0).abs() < 0.01,
+                "{name}: heard {d:?}, teacher {teacher:?}"
+            );
+        }
+    }
+}
+
+/// A `[backend]` table with every `hz = F` doubled.
+fn octave_up(backend: &str) -> String {
+    backend
+        .lines()
+        .map(|l| match l.strip_prefix("hz = ") {
+            Some(v) => format!("hz = {}", 2.0 * v.trim().parse::<f64>().unwrap()),
+            None => l.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}
+
 #[test]
 fn audio_from_a_shipped_sox_recording_learns_order_and_durations() {
     let out = run_ok(
