@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
 # Learning from a recording that mimic did not make: sox (an independent program) plays six
 # sine tones at the melody's pitches in the order 1 → 4 → 2 → 6 → 3 → 5 with abrupt switches,
-# at 22.05 kHz with a little white noise; mimic must hear the order and the durations (≤ 5 %).
+# at 22.05 kHz with a little white noise; mimic must hear the order and the durations (≤ 5 %),
+# from the WAV and from sox's FLAC, Ogg/Vorbis and MP3 of it.
 # Usage: tests/sox_recording.sh [OUTPUT.wav]  (installs sox with apt-get when it is missing)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if ! command -v sox >/dev/null 2>&1; then
   apt-get update -qq && apt-get install -y -qq sox >/dev/null
+fi
+# MP3 output needs sox's LAME format module.
+if ! sox -h 2>&1 | grep "AUDIO FILE FORMATS" | grep -qw mp3; then
+  (apt-get install -y -qq libsox-fmt-mp3 >/dev/null 2>&1 || { apt-get update -qq && apt-get install -y -qq libsox-fmt-mp3 >/dev/null; })
 fi
 out=${1:-}
 work=$(mktemp -d)
@@ -32,17 +37,11 @@ if [ -n "$out" ]; then
   cp "$work/recording.wav" "$out"
   exit 0
 fi
-cfg="$work/from-sox.toml"
-sed "s|^recording = .*|recording = \"$work/recording.wav\"|" configs/audio-from-recording.toml > "$cfg"
-cargo run --quiet -- run "$cfg" --out "$work/out" --quiet
-# The same recording against a table that lacks motif 6: refused, never learned as a rhythm.
-five="$work/five.toml"
-awk '/^\[\[backend.motifs\]\]/{k++} k<6' "$cfg" > "$five"
-if msg=$(cargo run --quiet -- check "$five" 2>&1); then
-  echo "a recording with a sound missing from the motif table was accepted"; exit 1
-fi
-echo "$msg" | grep -q "matches none of the 5 motifs" || { echo "unexpected: $msg"; exit 1; }
-python3 - "$work/out/summary.json" <<'PY'
+learn() {  # learn.sh FILE LABEL: learn from the recording FILE and check order and durations
+  local cfg="$work/from-$2.toml"
+  sed "s|^recording = .*|recording = \"$1\"|" configs/audio-from-recording.toml > "$cfg"
+  cargo run --quiet -- run "$cfg" --out "$work/out-$2" --quiet
+  python3 - "$work/out-$2/summary.json" "$2" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
 want = {1: 0.40, 2: 0.20, 3: 0.30, 4: 0.20, 5: 0.60, 6: 0.30}
@@ -52,6 +51,28 @@ order = s["learner"]["order"]
 assert order == [1, 4, 2, 6, 3, 5], order
 errs = [abs(d - want[j + 1]) / want[j + 1] for j, d in enumerate(s["learner"]["durations_s"])]
 assert max(errs) < 0.05, errs
-print(f"sox recording: order {order}, durations within {100 * max(errs):.2f} %, heard as {r['listening']} ({r['why']})")
-print("1 passed, 0 failed")
+print(f"sox recording ({sys.argv[2]}): order {order}, durations within {100 * max(errs):.2f} %, heard as {r['listening']}")
 PY
+}
+learn "$work/recording.wav" wav
+# The same recording as FLAC, Ogg/Vorbis and MP3 (decoded by symphonia).
+for ext in flac ogg mp3; do
+  sox "$work/recording.wav" "$work/recording.$ext"
+  learn "$work/recording.$ext" "$ext"
+done
+# The same recording against a table that lacks motif 6: refused, never learned as a rhythm.
+cfg="$work/from-wav.toml"
+five="$work/five.toml"
+awk '/^\[\[backend.motifs\]\]/{k++} k<6' "$cfg" > "$five"
+if msg=$(cargo run --quiet -- check "$five" 2>&1); then
+  echo "a recording with a sound missing from the motif table was accepted"; exit 1
+fi
+echo "$msg" | grep -q "matches none of the 5 motifs" || { echo "unexpected: $msg"; exit 1; }
+# Something that is no audio file at all: refused with the formats allowed.
+printf 'not audio' > "$work/noise.flac"
+sed "s|^recording = .*|recording = \"$work/noise.flac\"|" configs/audio-from-recording.toml > "$work/bad.toml"
+if msg=$(cargo run --quiet -- check "$work/bad.toml" 2>&1); then
+  echo "a file that is no audio was accepted"; exit 1
+fi
+echo "$msg" | grep -q "allowed WAV, FLAC, Ogg/Vorbis or MP3" || { echo "unexpected: $msg"; exit 1; }
+echo "4 passed, 0 failed"

@@ -1,4 +1,5 @@
-//! WAV files in and out (hound): 16-bit PCM or 32-bit float, mono or stereo.
+//! WAV files in and out (hound): 16-bit PCM or 32-bit float, mono or stereo; [`read`] also
+//! takes FLAC, Ogg/Vorbis and MP3 ([`crate::decode`], symphonia).
 
 use std::path::Path;
 
@@ -30,6 +31,14 @@ pub enum WavError {
         /// The path.
         path: String,
         /// What it is instead.
+        why: String,
+    },
+    /// A FLAC, Ogg or MP3 file (or a WAV in another encoding) that does not decode.
+    #[error("{path}: {why}")]
+    Decode {
+        /// The file.
+        path: String,
+        /// Why.
         why: String,
     },
     /// Writing failed.
@@ -181,10 +190,10 @@ pub fn decode(bytes: &[u8], name: &str) -> Result<Audio, WavError> {
     })
 }
 
-/// Read a WAV file.
+/// Read an audio file: WAV (hound), else FLAC, Ogg/Vorbis or MP3 (symphonia).
 ///
 /// # Errors
-/// As [`decode`], or the file cannot be read.
+/// As [`decode`] and [`crate::decode::decode`], or the file cannot be read.
 pub fn read(path: &Path) -> Result<Audio, WavError> {
     let name = path.display().to_string();
     // A FIFO would block for ever, a device would stream without end: look before reading.
@@ -211,5 +220,22 @@ pub fn read(path: &Path) -> Result<Audio, WavError> {
         path: name.clone(),
         source: hound::Error::IoError(e),
     })?;
-    decode(&bytes, &name)
+    match decode(&bytes, &name) {
+        // Not RIFF/WAVE, or a WAV encoding hound does not read (24-bit, 8-bit, …): symphonia.
+        Err(WavError::Read { .. } | WavError::Unsupported { .. })
+            if !looks_like_16_or_32_bit_wav(&bytes) =>
+        {
+            crate::decode::decode(&bytes, &name)
+        }
+        other => other,
+    }
+}
+
+/// Whether hound's refusal is final: a RIFF/WAVE file whose format hound reads would have
+/// decoded, so only other containers and encodings go on to symphonia.
+fn looks_like_16_or_32_bit_wav(bytes: &[u8]) -> bool {
+    bytes.len() >= 36
+        && &bytes[0..4] == b"RIFF"
+        && &bytes[8..12] == b"WAVE"
+        && matches!(u16::from_le_bytes([bytes[34], bytes[35]]), 16 | 32)
 }
