@@ -1063,3 +1063,67 @@ fn a_recorded_activity_is_learned_and_bad_ones_are_refused() {
         stderr(&o)
     );
 }
+
+/// `[teacher] path`: every bad path file refused by `mimic check` with the file, the line and
+/// what is wrong; nothing is learned from it.
+#[test]
+fn bad_teacher_paths_are_refused_with_file_and_line() {
+    let dir = temp_dir("badpath");
+    let flower = std::fs::read_to_string("configs/robot-flower.toml").unwrap();
+    let cfg: String = flower
+        .lines()
+        .map(|l| {
+            if l.starts_with("order = ") {
+                String::new()
+            } else if l.starts_with("durations_s = ") {
+                "path = \"p.csv\"".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(dir.join("p.toml"), cfg).unwrap();
+    // Half a minute of driving straight at 10 Hz.
+    let straight: Vec<String> = (0..300)
+        .map(|k| format!("{:.1},{:.4},2.0", k as f64 * 0.1, 1.0 + 0.01 * k as f64))
+        .collect();
+    let body = |rows: &[String]| format!("t,x,y\n{}\n", rows.join("\n"));
+    let mut nan = straight.clone();
+    nan[4] = "0.4,NaN,2.0".into();
+    let mut back = straight.clone();
+    back[4] = "0.2,1.04,2.0".into();
+    let mut gap = straight.clone();
+    gap.remove(4);
+    let mut cols = straight.clone();
+    cols[4] = "0.4,1.04".into();
+    let cases = [
+        (body(&nan), "p.csv:6: x = \"NaN\" is not a finite number"),
+        (
+            body(&back),
+            "p.csv:6: t = 0.2 does not come after the previous t = 0.3",
+        ),
+        (body(&gap), "p.csv:6: t jumps from 0.3 to 0.5"),
+        (body(&cols), "p.csv:6: has 2 columns, expected 3 (t,x,y)"),
+        (
+            body(&straight[..5]),
+            "p.csv: has 5 samples: a path needs at least two periods",
+        ),
+        (
+            "time,x,y\n0,1,2\n".to_string(),
+            "p.csv:1: the header is \"time,x,y\"",
+        ),
+        (body(&straight), "no switch between motifs is seen"),
+    ];
+    for (csv, want) in cases {
+        std::fs::write(dir.join("p.csv"), &csv).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_mimic"))
+            .args(["check", "p.toml"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{want}: {}", stderr(&o));
+        assert!(stderr(&o).contains("teacher.path"), "{}", stderr(&o));
+        assert!(stderr(&o).contains(want), "want {want}\ngot {}", stderr(&o));
+    }
+}

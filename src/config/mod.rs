@@ -44,7 +44,7 @@ const HINTS: &[(&str, &str)] = &[
     ("network.time_scale_s", "seconds per model time unit > 0"),
     (
         "teacher",
-        "[teacher] with order and alpha or durations_s, or recording, or activity",
+        "[teacher] with order and alpha or durations_s, or recording, or activity, or path",
     ),
     (
         "teacher.order",
@@ -54,6 +54,10 @@ const HINTS: &[(&str, &str)] = &[
     ("teacher.durations_s", "one duration > 0 s per motif"),
     ("teacher.recording", "a file name"),
     ("teacher.activity", "a CSV file name (header t,x1,…,xn)"),
+    (
+        "teacher.path",
+        "a CSV file name (header t,x,y or t,x,y,heading)",
+    ),
     (
         "learner",
         "[learner] with seed, gamma0, initial_order, observe, sample_rate_hz, noise",
@@ -102,6 +106,8 @@ pub enum TeacherInput {
         file: PathBuf,
         /// Where the config names it.
         location: Location,
+        /// The key that names it: `teacher.recording` (a sound) or `teacher.path` (a path).
+        key: &'static str,
     },
     /// `teacher.activity`: an activity x(t) recorded elsewhere, read when the run starts.
     Activity {
@@ -254,15 +260,22 @@ impl Config {
         let src = Source::new(path, text);
         let raw: RawConfig = toml::from_str(text).map_err(|e| src.syntax_with(&e, HINTS))?;
         let (epsilon, time_scale_s) = sections::network(&src, raw.network.as_ref())?;
-        let recording = raw.teacher.get_ref().recording.as_ref();
+        let sound = raw.teacher.get_ref().recording.as_ref();
+        let path_csv = raw.teacher.get_ref().path.as_ref();
+        let (recording, recording_key) = match (sound, path_csv) {
+            (Some(r), _) => (Some(r), "teacher.recording"),
+            (None, Some(p)) => (Some(p), "teacher.path"),
+            (None, None) => (None, "teacher.recording"),
+        };
         let activity = raw.teacher.get_ref().activity.as_ref();
         let teacher = match (recording, activity) {
             (None, None) => TeacherInput::Given(sections::teacher(&src, &raw.teacher)?),
             (Some(rec), _) => {
-                sections::no_rhythm_with_recording(&src, &raw.teacher, rec, "teacher.recording")?;
+                sections::no_rhythm_with_recording(&src, &raw.teacher, rec, recording_key)?;
                 TeacherInput::Recording {
                     file: src.resolve(rec.get_ref()),
                     location: src.locate(rec.span().start),
+                    key: recording_key,
                 }
             }
             (None, Some(act)) => {
@@ -302,7 +315,7 @@ impl Config {
                 return Ok(src.error(
                     rec,
                     "backend",
-                    format!("teacher.recording needs a [backend] whose kind can read recordings ({readers}), with the motifs to listen for"),
+                    format!("{recording_key} needs a [backend] whose kind can read recordings ({readers}), with the motifs to look or listen for"),
                 )?);
             }
         };
@@ -388,10 +401,14 @@ impl Config {
                     heard: Some(heard),
                 })
             }
-            TeacherInput::Recording { file, location } => {
+            TeacherInput::Recording {
+                file,
+                location,
+                key,
+            } => {
                 let located = |message: String| MimicError::Config {
                     location: location.clone(),
-                    key: "teacher.recording".into(),
+                    key: (*key).into(),
                     message,
                 };
                 let reader = self.backend.as_ref().map(|b| &b.backend);

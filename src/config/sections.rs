@@ -49,6 +49,7 @@ pub(super) struct RawTeacher {
     durations_s: Option<Spanned<Vec<Spanned<f64>>>>,
     pub(super) recording: Option<Spanned<String>>,
     pub(super) activity: Option<Spanned<String>>,
+    pub(super) path: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -184,11 +185,20 @@ pub(super) fn no_rhythm_with_recording(
             return Ok(src.error(rec.span(), key, format!("not allowed with {key_of_rec}: the order and durations are read from the recording"))?);
         }
     }
-    if t.recording.is_some() && t.activity.is_some() {
+    let given = [
+        ("teacher.recording", t.recording.is_some()),
+        ("teacher.activity", t.activity.is_some()),
+        ("teacher.path", t.path.is_some()),
+    ];
+    if given.iter().filter(|g| g.1).count() > 1 {
+        let keys: Vec<&str> = given.iter().filter(|g| g.1).map(|g| g.0).collect();
         return Ok(src.error(
             rec.span(),
-            "teacher.activity",
-            "not allowed with teacher.recording: a teacher is one recording, either a sound (recording) or an activity x(t) (activity)",
+            keys[1],
+            format!(
+                "not allowed with {}: a teacher is one recording: a sound (recording), an activity x(t) (activity) or a robot's path (path)",
+                keys[0]
+            ),
         )?);
     }
     Ok(())

@@ -22,6 +22,7 @@
 pub mod config;
 pub mod curvature;
 pub mod pioneer;
+pub mod recognise;
 pub mod robot;
 pub mod rosbag;
 pub mod stage;

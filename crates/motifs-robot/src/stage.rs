@@ -8,12 +8,15 @@ use crate::pioneer::Pose;
 use crate::robot::{PathSample, Robot};
 use crate::units::{Meters, Radians};
 use engine::plot::{Chart, Series, color, escape};
-use engine::plugin::{Backend, LiveDevice, Plugin, RunFacts, Section, Stage, StageSetup};
+use engine::plugin::{
+    Backend, HeardRecording, LiveDevice, Plugin, RunFacts, Section, Stage, StageSetup,
+};
 use engine::{OutputDir, WriteError, csv};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use std::fmt::Write;
+use std::path::Path;
 use wlc::{DynMotifs, Motifs};
 
 /// The robot plug-in: `[backend] kind = "robot"`.
@@ -23,6 +26,10 @@ pub struct RobotPlugin;
 impl Plugin for RobotPlugin {
     fn kind(&self) -> &'static str {
         "robot"
+    }
+
+    fn reads_recordings(&self) -> bool {
+        true
     }
 
     fn configure(
@@ -40,6 +47,10 @@ impl Backend for RobotConfig {
 
     fn stage(&self, setup: &StageSetup) -> Box<dyn Stage> {
         Box::new(RobotStage::new(self, setup))
+    }
+
+    fn read_recording(&self, file: &Path) -> Option<Result<HeardRecording, String>> {
+        Some(crate::recognise::recognise(file, self))
     }
 
     fn live(&self) -> Option<Box<dyn LiveDevice>> {

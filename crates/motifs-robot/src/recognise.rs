@@ -1,0 +1,470 @@
+//! Motifs recognised from a robot's path: what a camera (or motion capture, or an odometry
+//! export) sees of a teacher, read back into the order and durations of its motifs.
+//!
+//! 1. Speed v̂ and turn rate ω̂ at every sample, from Savitzky–Golay derivatives of x and y over
+//!    ±0.5 s (at least ±3 samples).
+//! 2. The motif table's commands grouped into classes that move alike (M1 and M2 of the flower
+//!    both drive straight at 0.1 m/s): a path cannot tell the motifs of one class apart.
+//! 3. A hidden Markov model over the classes — Gaussian emissions of (v̂, ω̂) around each class's
+//!    command, with spreads estimated from the data (median absolute deviations), and a switch
+//!    penalty — decoded by Viterbi into segments.
+//! 4. Each switch dated to a fraction of the sampling period, where the two classes' likelihoods
+//!    cross (linear interpolation between the two samples around the crossing).
+//! 5. The cycle of segments (the shortest period of the class sequence, seen at least twice)
+//!    mapped onto the motifs: the k-th segment of a class in the cycle becomes that class's k-th
+//!    motif, in the table's order. A class with fewer segments per period than motifs (alike
+//!    motifs that follow each other, as the zigzag's two straights) has its longest segments
+//!    split evenly between them.
+
+use crate::config::RobotConfig;
+use crate::curvature::Smoother;
+use engine::plugin::{HeardRecording, HeardSegment, Listening};
+use std::path::Path;
+
+/// The penalty (nats) of a switch in the Viterbi decoding: a new segment must be supported by
+/// that much evidence over staying, a few samples' worth at the estimated spreads.
+const SWITCH_PENALTY: f64 = 25.0;
+
+/// Half-width of the derivative window for recognition, s.
+const RECOGNITION_HALF_WINDOW_S: f64 = 1.0;
+
+/// Read a path CSV: header `t,x,y` (and optionally `heading`), t in seconds, evenly spaced and
+/// increasing, x and y in metres.
+///
+/// ```
+/// let file = std::env::temp_dir().join("mimic-doc-path.csv");
+/// let rows: String = (0..20).map(|k| format!("{},{},0\n", k as f64 * 0.1, k as f64 * 0.01)).collect();
+/// std::fs::write(&file, format!("t,x,y\n{rows}")).unwrap();
+/// let path = motifs_robot::recognise::read_path(&file).unwrap();
+/// assert_eq!((path.t.len(), path.points[3]), (20, (0.03, 0.0)));
+/// std::fs::write(&file, "t,x,y\n0,0,0\n0.1,NaN,0\n").unwrap();
+/// assert!(motifs_robot::recognise::read_path(&file).unwrap_err().contains(":3: x = \"NaN\""));
+/// ```
+///
+/// # Errors
+/// A file that cannot be read, another header, a value that is not a finite number, time that
+/// does not advance evenly; each names the file and the line.
+pub fn read_path(path: &Path) -> Result<SampledPath, String> {
+    let name = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {name}: {e}"))?;
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines
+        .next()
+        .unwrap_or("")
+        .split(',')
+        .map(str::trim)
+        .collect();
+    if !(head.len() >= 3
+        && head[..3] == ["t", "x", "y"]
+        && (head.len() == 3 || head[3..] == ["heading"]))
+    {
+        return Err(format!(
+            "{name}:1: the header is {:?}: expected t,x,y or t,x,y,heading (seconds, metres, radians)",
+            head.join(",")
+        ));
+    }
+    let columns = head.len();
+    let (mut t, mut pts) = (Vec::new(), Vec::new());
+    for (k, line) in lines.enumerate() {
+        let line_no = k + 2;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        if cells.len() != columns {
+            return Err(format!(
+                "{name}:{line_no}: has {} columns, expected {columns} ({})",
+                cells.len(),
+                head.join(",")
+            ));
+        }
+        let mut v = [0.0; 3];
+        for (c, cell) in cells.iter().take(3).enumerate() {
+            v[c] = match cell.parse::<f64>() {
+                Ok(x) if x.is_finite() => x,
+                _ => {
+                    return Err(format!(
+                        "{name}:{line_no}: {} = {cell:?} is not a finite number",
+                        head[c]
+                    ));
+                }
+            };
+        }
+        if let Some(&prev) = t.last() {
+            if v[0] <= prev {
+                return Err(format!(
+                    "{name}:{line_no}: t = {} does not come after the previous t = {prev}: time must increase",
+                    v[0]
+                ));
+            }
+            let h: f64 = t.get(1).map_or(v[0] - prev, |t1: &f64| t1 - t[0]);
+            if ((v[0] - prev) - h).abs() > 1e-6 * h + 1e-9 * v[0].abs() {
+                return Err(format!(
+                    "{name}:{line_no}: t jumps from {prev} to {}: samples must be evenly spaced ({h} s apart, as the first two); a gap or an uneven step",
+                    v[0]
+                ));
+            }
+        }
+        t.push(v[0]);
+        pts.push((v[1], v[2]));
+    }
+    if t.len() < 10 {
+        return Err(format!(
+            "{name}: has {} samples: a path needs at least two periods of its motifs",
+            t.len()
+        ));
+    }
+    Ok(SampledPath { t, points: pts })
+}
+
+/// A path sampled at even times: seconds and (x, y) metres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledPath {
+    /// Sample times, s.
+    pub t: Vec<f64>,
+    /// Positions, m.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// A class of motifs that move alike: their command and their numbers (0-based).
+pub type LookAlike = (f64, f64, Vec<usize>);
+
+/// What the cycle of segments says: order (1-based from motif 1), mean on-time per motif, and
+/// the segments by motif.
+type SeenCycle = (Vec<usize>, Vec<f64>, Vec<HeardSegment>);
+
+/// The classes of motifs that move alike: `(speed, turn rate, motifs)`, motifs 0-based in the
+/// table's order.
+pub fn look_alike_classes(cfg: &RobotConfig) -> Vec<LookAlike> {
+    let mut classes: Vec<LookAlike> = Vec::new();
+    for (m, c) in cfg.motifs.iter().enumerate() {
+        let (v, w) = (c.speed.value(), c.turn_rate.value());
+        match classes
+            .iter_mut()
+            .find(|k| (k.0 - v).abs() < 1e-9 && (k.1 - w).abs() < 1e-9)
+        {
+            Some(k) => k.2.push(m),
+            None => classes.push((v, w, vec![m])),
+        }
+    }
+    classes
+}
+
+/// Recognise the motifs of the path in `file` (see the module docs).
+///
+/// # Errors
+/// As [`read_path`]; a path in which no motif of the table is seen, or whose segments follow
+/// no cycle seen twice; each in words that name the file.
+pub fn recognise(file: &Path, cfg: &RobotConfig) -> Result<HeardRecording, String> {
+    let SampledPath { t, points: pts } = read_path(file)?;
+    let name = file.display();
+    let h = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    let classes = look_alike_classes(cfg);
+    // A short window (±0.5 s): D(t)'s smoothing (seconds wide) would blur each switch into a
+    // stretch of in-between motion that decodes as a motif of its own; the noise it lets
+    // through is what the Viterbi decoding averages over a segment.
+    let half = ((RECOGNITION_HALF_WINDOW_S / h).round() as usize).max(3);
+    if pts.len() < 2 * half + 2 {
+        return Err(format!(
+            "{name}: {} samples are fewer than the recognition window needs ({})",
+            pts.len(),
+            2 * half + 2
+        ));
+    }
+    let (speed, turn) = motion(&pts, h, &Smoother::cubic(half));
+    let spread = spreads(&speed, &turn, &classes);
+    let ll = |k: usize, c: usize| -> f64 {
+        let (v, w) = (classes[c].0, classes[c].1);
+        -0.5 * (((speed[k] - v) / spread.0).powi(2) + ((turn[k] - w) / spread.1).powi(2))
+    };
+    let states = viterbi(pts.len(), classes.len(), &ll);
+    // Runs, each switch dated where the two likelihoods cross.
+    let mut runs: Vec<(usize, f64, f64)> = Vec::new();
+    let mut start = t[0];
+    for k in 1..states.len() {
+        let (a, b) = (states[k - 1], states[k]);
+        if a == b {
+            continue;
+        }
+        let d = |j: usize| ll(j, b) - ll(j, a);
+        let lo = k.saturating_sub(half).max(1);
+        let hi = (k + half).min(states.len() - 1);
+        let j = (lo..=hi)
+            .find(|&j| d(j - 1) <= 0.0 && d(j) > 0.0)
+            .unwrap_or(k);
+        let (d0, d1) = (d(j - 1), d(j));
+        let frac = if d1 > d0 { -d0 / (d1 - d0) } else { 0.5 };
+        let at = (t[j - 1] + h * frac.clamp(0.0, 1.0)).max(start);
+        runs.push((a, start, at));
+        start = at;
+    }
+    runs.push((states[states.len() - 1], start, t[t.len() - 1]));
+    let runs = merge_blurred(runs, 2.0 * half as f64 * h);
+    if runs.len() < 3 {
+        return Err(format!(
+            "{name}: the path is one motif class throughout ({}): no switch between motifs is seen, so there is no cycle to learn",
+            class_name(&classes[runs[0].0])
+        ));
+    }
+    let (order, durations_s, segments) =
+        cycle(&runs, &classes, cfg.motifs.len()).map_err(|m| format!("{name}: {m}"))?;
+    Ok(HeardRecording {
+        file: file.to_path_buf(),
+        order,
+        durations_s,
+        trace: wlc::ActivityTrace::default(),
+        frame_rate_hz: 1.0 / h,
+        segments,
+        glide_s: 0.0,
+        listening: Listening::Segmentation,
+        why: format!(
+            "a path: segmented by speed and turn rate (spreads {:.2e} m/s, {:.2e} rad/s) into {} classes of motifs that move alike ({}); each segment of a class in the cycle is the class's next motif in table order (motifs that look alike cannot be told apart, so they may trade numbers); a WLC teacher is calibrated to the order and durations seen",
+            spread.0,
+            spread.1,
+            classes.len(),
+            classes
+                .iter()
+                .map(|c| format!(
+                    "{}: {}",
+                    class_name(c),
+                    c.2.iter()
+                        .map(|m| format!("M{}", m + 1))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ),
+        sample_rate_hz: (1.0 / h).round() as u32,
+    })
+}
+
+/// The derivative window blurs each switch over its width: between a left and a right turn the
+/// estimate passes through "straight" for a moment. A run shorter than the window between two
+/// runs of other classes is that blur, not a motif: its time goes to its neighbours, split at
+/// its middle (a motif that short never reaches its plateau at this window: it cannot be
+/// resolved from a path anyway).
+fn merge_blurred(runs: Vec<(usize, f64, f64)>, window_s: f64) -> Vec<(usize, f64, f64)> {
+    let mut out: Vec<(usize, f64, f64)> = Vec::with_capacity(runs.len());
+    let mut k = 0;
+    while k < runs.len() {
+        let r = runs[k];
+        let inner = k > 0 && k + 1 < runs.len();
+        if inner && r.2 - r.1 < window_s && !out.is_empty() {
+            let mid = 0.5 * (r.1 + r.2);
+            let last = out.last_mut().expect("a run before");
+            last.2 = mid;
+            let next = runs[k + 1];
+            if next.0 == last.0 {
+                last.2 = next.2;
+                k += 2;
+            } else {
+                out.push((next.0, mid, next.2));
+                k += 2;
+            }
+            continue;
+        }
+        match out.last_mut() {
+            Some(last) if last.0 == r.0 => last.2 = r.2,
+            _ => out.push(r),
+        }
+        k += 1;
+    }
+    out
+}
+
+fn class_name(c: &LookAlike) -> String {
+    match c.1 {
+        w if w.abs() < 1e-12 => format!("straight at {} m/s", c.0),
+        w if w > 0.0 => format!("left, r = {:.3} m", c.0 / w),
+        w => format!("right, r = {:.3} m", c.0 / -w),
+    }
+}
+
+/// Speed and turn rate at every sample.
+fn motion(pts: &[(f64, f64)], h: f64, smoother: &Smoother) -> (Vec<f64>, Vec<f64>) {
+    let xs: Vec<f64> = pts.iter().map(|p| p.0).collect();
+    let ys: Vec<f64> = pts.iter().map(|p| p.1).collect();
+    let (x1, x2) = smoother.derivatives(&xs, h);
+    let (y1, y2) = smoother.derivatives(&ys, h);
+    (0..pts.len())
+        .map(|i| {
+            let v2 = x1[i] * x1[i] + y1[i] * y1[i];
+            let w = if v2 > 1e-18 {
+                (x1[i] * y2[i] - y1[i] * x2[i]) / v2
+            } else {
+                0.0
+            };
+            (v2.sqrt(), w)
+        })
+        .unzip()
+}
+
+/// Robust spreads of speed and turn rate around the nearest class (1.4826 × the median absolute
+/// deviation), floored so that a noise-free path does not make every sample a certainty.
+fn spreads(speed: &[f64], turn: &[f64], classes: &[LookAlike]) -> (f64, f64) {
+    let scale_v = classes
+        .iter()
+        .map(|c| c.0.abs())
+        .fold(0.0, f64::max)
+        .max(1e-3);
+    let scale_w = classes
+        .iter()
+        .map(|c| c.1.abs())
+        .fold(0.0, f64::max)
+        .max(1e-3);
+    let (mut dv, mut dw): (Vec<f64>, Vec<f64>) = speed
+        .iter()
+        .zip(turn)
+        .map(|(&v, &w)| {
+            let c = classes
+                .iter()
+                .min_by(|a, b| {
+                    let da = ((v - a.0) / scale_v).powi(2) + ((w - a.1) / scale_w).powi(2);
+                    let db = ((v - b.0) / scale_v).powi(2) + ((w - b.1) / scale_w).powi(2);
+                    da.total_cmp(&db)
+                })
+                .expect("a motif table has motifs");
+            ((v - c.0).abs(), (w - c.1).abs())
+        })
+        .unzip();
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    (
+        (1.4826 * median(&mut dv)).max(0.02 * scale_v),
+        (1.4826 * median(&mut dw)).max(0.02 * scale_w),
+    )
+}
+
+/// The most likely class at every sample: Viterbi with [`SWITCH_PENALTY`] per change.
+fn viterbi(len: usize, states: usize, ll: &dyn Fn(usize, usize) -> f64) -> Vec<usize> {
+    let mut score: Vec<f64> = (0..states).map(|c| ll(0, c)).collect();
+    let mut back = vec![vec![0usize; states]; len];
+    for (k, back_k) in back.iter_mut().enumerate().skip(1) {
+        let (best, best_score) = (0..states)
+            .map(|c| (c, score[c]))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("states");
+        let mut next = vec![0.0; states];
+        for c in 0..states {
+            let (from, s) = if score[c] >= best_score - SWITCH_PENALTY {
+                (c, score[c])
+            } else {
+                (best, best_score - SWITCH_PENALTY)
+            };
+            back_k[c] = from;
+            next[c] = s + ll(k, c);
+        }
+        score = next;
+    }
+    let mut c = (0..states)
+        .max_by(|&a, &b| score[a].total_cmp(&score[b]))
+        .unwrap_or(0);
+    let mut path = vec![0; len];
+    for k in (0..len).rev() {
+        path[k] = c;
+        c = back[k][c];
+    }
+    path
+}
+
+/// Order (1-based, from motif 1), mean duration per motif and the segments (by motif), from the
+/// runs of classes.
+fn cycle(runs: &[(usize, f64, f64)], classes: &[LookAlike], n: usize) -> Result<SeenCycle, String> {
+    // Complete runs only: the first and last are cut by the recording's ends.
+    let complete = &runs[1..runs.len() - 1];
+    let seq: Vec<usize> = complete.iter().map(|r| r.0).collect();
+    let period = (1..=seq.len() / 2)
+        .find(|&p| (p..seq.len()).all(|i| seq[i] == seq[i - p]))
+        .ok_or_else(|| {
+            format!(
+                "its {} segments follow no cycle seen twice (classes in turn: {})",
+                seq.len(),
+                seq.iter()
+                    .take(12)
+                    .map(|&c| class_name(&classes[c]))
+                    .collect::<Vec<_>>()
+                    .join(" → ")
+                    + if seq.len() > 12 { " → …" } else { "" }
+            )
+        })?;
+    if let Some(c) = (0..classes.len()).find(|c| !seq[..period].contains(c)) {
+        return Err(format!(
+            "motifs {} ({}) are never seen in its cycle",
+            classes[c]
+                .2
+                .iter()
+                .map(|m| format!("M{}", m + 1))
+                .collect::<Vec<_>>()
+                .join(", "),
+            class_name(&classes[c])
+        ));
+    }
+    // Per position in the cycle: its class and mean duration over the periods seen.
+    let mut mean = vec![0.0; period];
+    let mut count = vec![0usize; period];
+    for (i, r) in complete.iter().enumerate() {
+        mean[i % period] += r.2 - r.1;
+        count[i % period] += 1;
+    }
+    for (m, c) in mean.iter_mut().zip(&count) {
+        *m /= *c as f64;
+    }
+    // Positions → motifs: the k-th position of a class gets its k-th motif; a class with more
+    // motifs than positions splits its longest positions evenly.
+    let mut slots: Vec<(usize, f64, usize)> = Vec::new(); // (position, share of its duration, motif)
+    let mut parts = vec![1usize; period];
+    for (c, class) in classes.iter().enumerate() {
+        let positions: Vec<usize> = (0..period).filter(|&p| seq[p] == c).collect();
+        if class.2.len() < positions.len() {
+            return Err(format!(
+                "its cycle has {} segments of {} but the motif table has only {} such motif(s): add motifs, or check the motif table",
+                positions.len(),
+                class_name(class),
+                class.2.len()
+            ));
+        }
+        for _ in positions.len()..class.2.len() {
+            let &longest = positions
+                .iter()
+                .max_by(|&&a, &&b| {
+                    (mean[a] / parts[a] as f64).total_cmp(&(mean[b] / parts[b] as f64))
+                })
+                .expect("a class seen has a position");
+            parts[longest] += 1;
+        }
+        let mut motifs = class.2.iter();
+        for &p in &positions {
+            for _ in 0..parts[p] {
+                let m = *motifs.next().expect("as many parts as motifs");
+                slots.push((p, 1.0 / parts[p] as f64, m));
+            }
+        }
+    }
+    slots.sort_by_key(|s| s.0);
+    let mut durations = vec![0.0; n];
+    for &(p, share, m) in &slots {
+        durations[m] = mean[p] * share;
+    }
+    let cycle_motifs: Vec<usize> = slots.iter().map(|s| s.2).collect();
+    let first = cycle_motifs.iter().position(|&m| m == 0).unwrap_or(0);
+    let mut order: Vec<usize> = cycle_motifs.iter().map(|m| m + 1).collect();
+    order.rotate_left(first);
+    let mut segments = Vec::new();
+    for (i, r) in complete.iter().enumerate() {
+        let p = i % period;
+        let mut at = r.1;
+        for s in slots.iter().filter(|s| s.0 == p) {
+            let end = at + (r.2 - r.1) * s.1;
+            segments.push(HeardSegment {
+                motif: s.2,
+                start_s: at,
+                end_s: end,
+            });
+            at = end;
+        }
+    }
+    Ok((order, durations, segments))
+}
