@@ -468,3 +468,99 @@ fn cycle(runs: &[(usize, f64, f64)], classes: &[LookAlike], n: usize) -> Result<
     }
     Ok((order, durations, segments))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(got: &[f64], want: &[f64]) {
+        assert!(
+            got.len() == want.len() && got.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-9),
+            "{got:?} against {want:?}"
+        );
+    }
+
+    fn flower_classes() -> Vec<LookAlike> {
+        vec![
+            (0.1, 0.0, vec![0, 1]),
+            (0.1, 0.1 / 0.17, vec![2, 3]),
+            (0.1, -0.1 / 0.17, vec![4, 5]),
+        ]
+    }
+
+    /// Runs of classes over `periods` repetitions of `pattern` (class, seconds).
+    fn runs(pattern: &[(usize, f64)], periods: usize) -> Vec<(usize, f64, f64)> {
+        let mut t = 0.0;
+        let mut out = Vec::new();
+        for _ in 0..periods {
+            for &(c, d) in pattern {
+                out.push((c, t, t + d));
+                t += d;
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn the_flower_cycle_is_mapped_onto_its_motifs() {
+        // S 7.0, L 4.1, R 11.0, L 4.1, S 7.1, R 9.4 (M1 M3 M6 M4 M2 M5).
+        let pattern = [(0, 7.0), (1, 4.1), (2, 11.0), (1, 4.1), (0, 7.1), (2, 9.4)];
+        let (order, durations, segments) = cycle(&runs(&pattern, 4), &flower_classes(), 6).unwrap();
+        // The first complete run is the L after the cut-off S: it becomes M3, and so on.
+        assert_eq!(order.len(), 6);
+        let kinds: Vec<usize> = order.iter().map(|m| (m - 1) / 2).collect();
+        let rotations: Vec<Vec<usize>> = (0..6)
+            .map(|k| [&kinds[k..], &kinds[..k]].concat())
+            .collect();
+        assert!(rotations.contains(&vec![0, 1, 2, 1, 0, 2]), "{order:?}");
+        let mut sorted = durations.clone();
+        sorted.sort_by(f64::total_cmp);
+        close(&sorted, &[4.1, 4.1, 7.0, 7.1, 9.4, 11.0]);
+        assert!(segments.iter().all(|s| s.end_s > s.start_s));
+    }
+
+    #[test]
+    fn alike_motifs_that_follow_each_other_share_their_run() {
+        // The zigzag: S 10 (M1 + M2), L 2.67 (M3 + M4), R 2.67 (M5 + M6).
+        let pattern = [(0, 10.0), (1, 2.67), (2, 2.67)];
+        let (order, durations, _) = cycle(&runs(&pattern, 5), &flower_classes(), 6).unwrap();
+        assert_eq!(order, vec![1, 2, 3, 4, 5, 6]);
+        close(&durations, &[5.0, 5.0, 1.335, 1.335, 1.335, 1.335]);
+    }
+
+    #[test]
+    fn a_blurred_switch_is_not_a_motif() {
+        // L → (0.8 s of "straight" while the estimate passes through ω = 0) → R.
+        let r = vec![
+            (0, 0.0, 5.0),
+            (1, 5.0, 9.0),
+            (0, 9.0, 9.8),
+            (2, 9.8, 20.0),
+            (0, 20.0, 27.0),
+        ];
+        let merged = merge_blurred(r, 2.0);
+        assert_eq!(
+            merged,
+            vec![
+                (0, 0.0, 5.0),
+                (1, 5.0, 9.4),
+                (2, 9.4, 20.0),
+                (0, 20.0, 27.0)
+            ]
+        );
+    }
+
+    #[test]
+    fn a_sequence_without_a_cycle_is_refused() {
+        let r = vec![
+            (0, 0.0, 1.0),
+            (1, 1.0, 2.0),
+            (2, 2.0, 3.0),
+            (1, 3.0, 4.0),
+            (0, 4.0, 5.0),
+            (1, 5.0, 6.0),
+        ];
+        let e = cycle(&r, &flower_classes(), 6).unwrap_err();
+        assert!(e.contains("follow no cycle seen twice"), "{e}");
+    }
+}
