@@ -26,8 +26,12 @@ pub struct Plan {
 /// a sample interval, a run whose work or outputs would pass the documented limits (unless
 /// `allow_large`).
 pub fn plan(cfg: &Config, allow_large: bool) -> Result<Plan> {
-    let prepared = cfg.prepare()?;
-    let teacher = Teacher::from_config(cfg, &prepared.teacher)?;
+    let mut prepared = cfg.prepare()?;
+    let mut teacher = Teacher::from_config(cfg, &prepared.teacher)?;
+    if cfg.learner.as_ref().is_some_and(|l| l.behaviour) {
+        prepared = seen(cfg)?;
+        teacher = Teacher::from_config(cfg, &prepared.teacher)?;
+    }
     let period_s = teacher.period_s();
     let infeasible = |key: &'static str, message: String| MimicError::Infeasible {
         file: cfg.path.clone(),
@@ -97,4 +101,62 @@ pub fn plan(cfg: &Config, allow_large: bool) -> Result<Plan> {
         ));
     }
     Ok(Plan { prepared, teacher })
+}
+
+/// `observe = "behaviour"`: the simulated teacher rendered alone for the run's periods, what an
+/// observer sees of it (the backend's [`engine::plugin::Backend::seen_behaviour`] file)
+/// recognised back into an order and durations, and a teacher calibrated to those.
+fn seen(cfg: &Config) -> Result<Prepared> {
+    let backend = cfg.backend.as_ref().map(|b| &b.backend);
+    let file = backend.and_then(|b| b.seen_behaviour());
+    let (Some(backend), Some(file)) = (backend, file) else {
+        return Err(MimicError::Infeasible {
+            file: cfg.path.clone(),
+            key: "learner.observe",
+            message: "the backend shows no behaviour to watch".into(),
+        });
+    };
+    let stamp = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    let dir = std::env::temp_dir().join(format!("mimic-seen-{}-{stamp}", std::process::id()));
+    let mut alone = cfg.clone();
+    alone.learner = None;
+    let rendered = crate::session::run_observed(
+        &alone,
+        &dir,
+        &crate::session::RunOptions {
+            teacher_only: true,
+            allow_large: true,
+            ..Default::default()
+        },
+        &mut [],
+    );
+    let heard = rendered.and_then(|_| {
+        backend
+            .read_recording(&dir.join(file))
+            .unwrap_or_else(|| Err("the backend cannot read what it shows".into()))
+            .map_err(|message| MimicError::Infeasible {
+                file: cfg.path.clone(),
+                key: "learner.observe",
+                message: format!("watching the teacher's behaviour: {message}"),
+            })
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut heard = heard?;
+    heard.file = std::path::PathBuf::from(format!("{file} (the simulated teacher, as seen)"));
+    let order: Vec<i64> = heard.order.iter().map(|&j| j as i64).collect();
+    let pathway = wlc::Pathway::from_order(&order).map_err(|e| MimicError::Infeasible {
+        file: cfg.path.clone(),
+        key: "learner.observe",
+        message: e.to_string(),
+    })?;
+    Ok(Prepared {
+        teacher: crate::config::TeacherConfig {
+            order: heard.order.clone(),
+            pathway,
+            rhythm: crate::config::TeacherRhythm::Durations(heard.durations_s.clone()),
+        },
+        heard: Some(heard),
+    })
 }

@@ -1127,3 +1127,68 @@ fn bad_teacher_paths_are_refused_with_file_and_line() {
         assert!(stderr(&o).contains(want), "want {want}\ngot {}", stderr(&o));
     }
 }
+
+/// `observe = "behaviour"`: the learner of the flower watches the camera's view of the teacher
+/// (1 cm noise), not its x(t): it sees the cycle of straight / left / right segments, rewires in
+/// the same 3 iterations and drives the teacher's path down to the camera's noise floor.
+#[test]
+fn the_flower_is_learned_from_the_cameras_view() {
+    let dir = temp_dir("behaviour");
+    let cfg = std::fs::read_to_string("configs/robot-flower.toml")
+        .unwrap()
+        .replace("seed = 3\n", "seed = 3\nobserve = \"behaviour\"\n");
+    std::fs::write(dir.join("flower.toml"), cfg).unwrap();
+    let out = dir.join("out");
+    let o = mimic(&[
+        "run",
+        dir.join("flower.toml").to_str().unwrap(),
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    let r = &s["recording"];
+    assert!(
+        r["file"]
+            .as_str()
+            .unwrap()
+            .starts_with("teacher_camera.csv"),
+        "{r}"
+    );
+    // The flower's cycle as segments, up to where it starts: S L R L S R.
+    let kind = |m: u64| ["S", "S", "L", "L", "R", "R"][m as usize - 1];
+    let seen: String = r["heard_order"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| kind(m.as_u64().unwrap()))
+        .collect();
+    assert!("SLRLSRSLRLSR".contains(&seen), "{seen}");
+    let d: Vec<f64> = serde_json::from_value(r["heard_durations_s"].clone()).unwrap();
+    let mut sorted = d.clone();
+    sorted.sort_by(f64::total_cmp);
+    for (got, want) in sorted.iter().zip([4.1, 4.1, 7.0, 7.1, 9.4, 11.0]) {
+        assert!((got / want - 1.0).abs() < 0.05, "seen {d:?}");
+    }
+    assert_eq!(s["rewiring"]["iterations"], 3);
+    let dist: Vec<f64> = serde_json::from_value(s["metric"]["distance_at_period"].clone()).unwrap();
+    let floor = s["metric"]["noise_floor"].as_f64().unwrap();
+    assert!(
+        *dist.last().unwrap() < 1.5 * floor,
+        "D {dist:?}, floor {floor}"
+    );
+    // Only a backend whose behaviour can be seen back allows it.
+    std::fs::write(
+        dir.join("none.toml"),
+        "[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 0.6, 0.8]\n[learner]\nobserve = \"behaviour\"\n",
+    )
+    .unwrap();
+    let o = mimic(&["check", dir.join("none.toml").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("learner.observe: \"behaviour\" needs a [backend]"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -65,7 +65,10 @@ const HINTS: &[(&str, &str)] = &[
     ("learner.seed", "≥ 0"),
     ("learner.gamma0", "one number > 0 per motif"),
     ("learner.initial_order", "a permutation of 1..=n"),
-    ("learner.observe", "\"state\" or \"recording\""),
+    (
+        "learner.observe",
+        "\"state\", \"behaviour\" or \"recording\"",
+    ),
     ("learner.sample_rate_hz", "0 < rate ≤ 1e6 Hz"),
     ("learner.noise", "0 ≤ noise < 1"),
     ("run", "[run] with periods, sample_rate_hz, out"),
@@ -133,6 +136,9 @@ pub struct LearnerSection {
     pub sample_rate_hz: f64,
     /// Standard deviation of additive Gaussian observation noise on x.
     pub noise: f64,
+    /// `observe = "behaviour"`: the learner watches what the backend shows of a simulated
+    /// teacher (the camera's view of a robot, the sound), recognised back into motifs.
+    pub behaviour: bool,
 }
 
 impl LearnerSection {
@@ -341,6 +347,9 @@ impl Config {
                 l,
                 n,
                 recording.is_some() || activity.is_some(),
+                backend
+                    .as_ref()
+                    .is_some_and(|b| b.backend.seen_behaviour().is_some()),
             )?),
             None => None,
         };

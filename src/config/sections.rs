@@ -210,6 +210,7 @@ pub(super) fn learner(
     raw: &Spanned<RawLearner>,
     n: usize,
     from_recording: bool,
+    can_watch_behaviour: bool,
 ) -> Result<LearnerSection> {
     let l = raw.get_ref();
     let seed = match &l.seed {
@@ -252,8 +253,24 @@ pub(super) fn learner(
     };
     let observe = l.observe.as_ref().map(|o| o.get_ref().as_str());
     let span = l.observe.as_ref().map_or(raw.span(), |o| o.span());
+    let behaviour = observe == Some("behaviour");
     match (observe, from_recording) {
         (None | Some("state"), false) | (None | Some("recording"), true) => {}
+        (Some("behaviour"), false) if can_watch_behaviour => {}
+        (Some("behaviour"), false) => {
+            return Ok(src.error(
+                span,
+                "learner.observe",
+                "\"behaviour\" needs a [backend] whose behaviour can be seen back (robot: the camera's view of the path; audio: the sound)",
+            )?);
+        }
+        (Some("behaviour"), true) => {
+            return Ok(src.error(
+                span,
+                "learner.observe",
+                "a recorded teacher is its behaviour already: the learner watches the recording (allowed \"recording\", or leave observe out)",
+            )?);
+        }
         (Some("recording"), false) => {
             return Ok(src.error(
                 span,
@@ -269,7 +286,7 @@ pub(super) fn learner(
             )?);
         }
         (Some(other), _) => {
-            return Ok(src.error(span, "learner.observe", format!("{other:?} is not available: allowed \"state\" (the teacher's activity x(t)) or \"recording\""))?);
+            return Ok(src.error(span, "learner.observe", format!("{other:?} is not available: allowed \"state\" (the teacher's activity x(t)), \"behaviour\" (what the backend shows of it) or \"recording\""))?);
         }
     }
     let sample_rate_hz = src.scalar(
@@ -292,6 +309,7 @@ pub(super) fn learner(
         initial_order,
         sample_rate_hz,
         noise,
+        behaviour,
     })
 }
 

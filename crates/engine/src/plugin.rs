@@ -67,6 +67,13 @@ pub trait Backend: Debug + Send + Sync {
         None
     }
 
+    /// The file a teacher-only run (`mimic render`) writes that shows the teacher's behaviour
+    /// as an observer sees it, for [`Backend::read_recording`] to recognise (the learner's
+    /// `observe = "behaviour"`). Default: `None`, the behaviour cannot be seen back.
+    fn seen_behaviour(&self) -> Option<&'static str> {
+        None
+    }
+
     /// A live device for `mimic drive`: turns the activity into the command a real device
     /// would be sent, tick by tick. Default: `None`, the backend has no live mode.
     fn live(&self) -> Option<Box<dyn LiveDevice>> {

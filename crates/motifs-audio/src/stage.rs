@@ -62,6 +62,10 @@ impl Backend for AudioConfig {
     fn read_recording(&self, file: &Path) -> Option<Result<HeardRecording, String>> {
         Some(listen(file, self))
     }
+
+    fn seen_behaviour(&self) -> Option<&'static str> {
+        Some("teacher.wav")
+    }
 }
 
 /// Read `file` and hear which motif of `cfg` plays when.

@@ -53,6 +53,10 @@ impl Backend for RobotConfig {
         Some(crate::recognise::recognise(file, self))
     }
 
+    fn seen_behaviour(&self) -> Option<&'static str> {
+        Some("teacher_camera.csv")
+    }
+
     fn live(&self) -> Option<Box<dyn LiveDevice>> {
         Some(Box::new(LiveRobot {
             robot: Robot::new(
@@ -345,6 +349,16 @@ fn write_robot_outputs(
     let floor = distance_series(&ot, &ot2, h, period_s, cfg.smoothing_s)
         .last()
         .map_or(0.0, |p| p.1);
+    dir.write(
+        "teacher_camera.csv",
+        csv(
+            &["t", "x", "y"].map(String::from),
+            ot.iter()
+                .enumerate()
+                .map(|(k, p)| vec![k as f64 * h, p.0, p.1]),
+        )
+        .as_bytes(),
+    )?;
     if with_learner {
         write_curvature(dir, (&ot, &ol), h, period_s, cfg.smoothing_s)?;
         dir.write(
