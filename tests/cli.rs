@@ -812,7 +812,7 @@ fn bad_audio_configs_exit_2() {
                 tone("330.0"),
                 tone("550.0")
             ),
-            "learner.observe: \"recording\" needs teacher.recording",
+            "learner.observe: \"recording\" needs a recorded teacher",
         ),
     ];
     assert_rejected(&dir, &cases);

@@ -275,7 +275,7 @@ pub(super) fn learner(
             return Ok(src.error(
                 span,
                 "learner.observe",
-                "\"recording\" needs a recorded teacher: teacher.recording = \"file.wav\" or teacher.activity = \"x.csv\"",
+                "\"recording\" needs a recorded teacher: teacher.recording = \"file.wav\", teacher.activity = \"x.csv\" or teacher.path = \"poses.csv\"",
             )?);
         }
         (Some("state"), true) => {
