@@ -23,6 +23,7 @@ pub mod decode;
 pub mod listen;
 pub mod stage;
 pub mod synth;
+pub mod templates;
 pub mod wav;
 
 pub use config::AudioConfig;

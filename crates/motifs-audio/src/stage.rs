@@ -68,9 +68,66 @@ impl Backend for AudioConfig {
     }
 }
 
+/// A recording of motifs that are not all pitched (clips, noise): recognised by templates
+/// ([`crate::templates`]), segmented, and a WLC teacher calibrated to the order and durations.
+fn listen_by_templates(
+    file: &Path,
+    wav: &crate::wav::Audio,
+    cfg: &AudioConfig,
+) -> Result<HeardRecording, String> {
+    let n = cfg.sounds.len();
+    let at = |why: String| format!("{}: {why}", file.display());
+    let segs = crate::templates::recognise(&wav.to_mono(), wav.sample_rate as f64, &cfg.sounds)
+        .map_err(at)?;
+    let Some((order0, durations)) = rhythm(&segs, n) else {
+        let heard: Vec<String> = segs
+            .iter()
+            .take(24)
+            .map(|s| (s.motif + 1).to_string())
+            .collect();
+        return Err(at(format!(
+            "no complete cycle through all {n} motifs found by their templates (found {} segments: {} …); the recording must hold at least one full cycle between a first and a last partial one",
+            segs.len(),
+            heard.join(" ")
+        )));
+    };
+    let mut order: Vec<usize> = order0.iter().map(|&j| j + 1).collect();
+    let lowest = (0..order.len()).min_by_key(|&k| order[k]).unwrap_or(0);
+    order.rotate_left(lowest);
+    Ok(HeardRecording {
+        file: file.to_path_buf(),
+        order,
+        durations_s: durations,
+        trace: wlc::ActivityTrace::default(),
+        frame_rate_hz: 1.0 / crate::templates::HOP_S,
+        segments: segs
+            .iter()
+            .map(|s| HeardSegment {
+                motif: s.motif,
+                start_s: s.start_s,
+                end_s: s.end_s,
+            })
+            .collect(),
+        glide_s: 0.0,
+        listening: Listening::Segmentation,
+        why: format!(
+            "recognised by templates (each motif's own sound; mel cepstra every {:.0} ms, a time-warping hidden Markov model decoded by Viterbi); a WLC teacher is calibrated to the order and durations found",
+            1e3 * crate::templates::HOP_S
+        ),
+        sample_rate_hz: wav.sample_rate,
+    })
+}
+
 /// Read `file` and hear which motif of `cfg` plays when.
 fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
     let wav = crate::wav::read(file).map_err(|e| e.to_string())?;
+    let pitched = cfg
+        .sounds
+        .iter()
+        .all(|s| matches!(s, crate::Sound::Tone { .. } | crate::Sound::Vowel { .. }));
+    if !pitched {
+        return listen_by_templates(file, &wav, cfg);
+    }
     let listener = Listener {
         sounds: cfg.sounds.clone(),
     };

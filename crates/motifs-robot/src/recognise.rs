@@ -370,27 +370,78 @@ fn viterbi(len: usize, states: usize, ll: &dyn Fn(usize, usize) -> f64) -> Vec<u
     path
 }
 
+/// A candidate cycle: segments it misses, its period, its pattern, the alignment.
+type CycleFit = (usize, usize, Vec<usize>, Vec<(usize, usize)>);
+
+/// Every segment from `start` on aligned to its place in `pattern`: a segment that fits no
+/// place (a glitch: a motif seen for a moment, a switch missed) is left out, and the walk picks
+/// up at the next one that fits. Returns (segment, place) pairs and the glitches.
+fn align(seq: &[usize], pattern: &[usize], start: usize) -> (Vec<(usize, usize)>, usize) {
+    let period = pattern.len();
+    let mut aligned = Vec::new();
+    let (mut glitches, mut place) = (0usize, 0usize);
+    for (i, &c) in seq.iter().enumerate().skip(start) {
+        if c == pattern[place % period] {
+            aligned.push((i, place % period));
+            place += 1;
+        } else if c == pattern[(place + 1) % period] {
+            // The expected segment was missed: skip its place.
+            glitches += 1;
+            aligned.push((i, (place + 1) % period));
+            place += 2;
+        } else {
+            glitches += 1;
+        }
+    }
+    (aligned, glitches)
+}
+
 /// Order (1-based, from motif 1), mean duration per motif and the segments (by motif), from the
 /// runs of classes.
 fn cycle(runs: &[(usize, f64, f64)], classes: &[LookAlike], n: usize) -> Result<SeenCycle, String> {
     // Complete runs only: the first and last are cut by the recording's ends.
     let complete = &runs[1..runs.len() - 1];
     let seq: Vec<usize> = complete.iter().map(|r| r.0).collect();
-    let period = (1..=seq.len() / 2)
-        .find(|&p| (p..seq.len()).all(|i| seq[i] == seq[i - p]))
-        .ok_or_else(|| {
-            format!(
-                "its {} segments follow no cycle seen twice (classes in turn: {})",
-                seq.len(),
-                seq.iter()
-                    .take(12)
-                    .map(|&c| class_name(&classes[c]))
-                    .collect::<Vec<_>>()
-                    .join(" → ")
-                    + if seq.len() > 12 { " → …" } else { "" }
-            )
-        })?;
-    if let Some(c) = (0..classes.len()).find(|c| !seq[..period].contains(c)) {
+    let no_cycle = || {
+        format!(
+            "its {} segments follow no cycle seen twice (classes in turn: {})",
+            seq.len(),
+            seq.iter()
+                .take(12)
+                .map(|&c| class_name(&classes[c]))
+                .collect::<Vec<_>>()
+                .join(" → ")
+                + if seq.len() > 12 { " → …" } else { "" }
+        )
+    };
+    // The cycle: among the periods p of which some stretch of the sequence shows two clean
+    // repeats (its first p segments the pattern), the one that fits the most segments (the
+    // shortest on a tie).
+    // (segments missed, period, pattern, alignment) of the best period so far.
+    let mut best: Option<CycleFit> = None;
+    for p in 1..=seq.len() / 2 {
+        let Some(start) =
+            (0..=seq.len() - 2 * p).find(|&j| (j + p..j + 2 * p).all(|i| seq[i] == seq[i - p]))
+        else {
+            continue;
+        };
+        let pattern = seq[start..start + p].to_vec();
+        let (aligned, glitches) = align(&seq, &pattern, start);
+        let misses = glitches + start;
+        if best.as_ref().is_none_or(|b| misses < b.0) {
+            best = Some((misses, p, pattern, aligned));
+        }
+    }
+    let (misses, period, pattern, aligned) = best.ok_or_else(no_cycle)?;
+    if misses * 10 > seq.len() {
+        return Err(format!(
+            "{} (the best cycle, of {period} segments, fits only {} of {})",
+            no_cycle(),
+            seq.len() - misses,
+            seq.len()
+        ));
+    }
+    if let Some(c) = (0..classes.len()).find(|c| !pattern.contains(c)) {
         return Err(format!(
             "motifs {} ({}) are never seen in its cycle",
             classes[c]
@@ -405,19 +456,20 @@ fn cycle(runs: &[(usize, f64, f64)], classes: &[LookAlike], n: usize) -> Result<
     // Per position in the cycle: its class and mean duration over the periods seen.
     let mut mean = vec![0.0; period];
     let mut count = vec![0usize; period];
-    for (i, r) in complete.iter().enumerate() {
-        mean[i % period] += r.2 - r.1;
-        count[i % period] += 1;
+    for &(i, p) in &aligned {
+        let r = complete[i];
+        mean[p] += r.2 - r.1;
+        count[p] += 1;
     }
     for (m, c) in mean.iter_mut().zip(&count) {
-        *m /= *c as f64;
+        *m /= (*c).max(1) as f64;
     }
     // Positions → motifs: the k-th position of a class gets its k-th motif; a class with more
     // motifs than positions splits its longest positions evenly.
     let mut slots: Vec<(usize, f64, usize)> = Vec::new(); // (position, share of its duration, motif)
     let mut parts = vec![1usize; period];
     for (c, class) in classes.iter().enumerate() {
-        let positions: Vec<usize> = (0..period).filter(|&p| seq[p] == c).collect();
+        let positions: Vec<usize> = (0..period).filter(|&p| pattern[p] == c).collect();
         if class.2.len() < positions.len() {
             return Err(format!(
                 "its cycle has {} segments of {} but the motif table has only {} such motif(s): add motifs, or check the motif table",
@@ -453,8 +505,8 @@ fn cycle(runs: &[(usize, f64, f64)], classes: &[LookAlike], n: usize) -> Result<
     let mut order: Vec<usize> = cycle_motifs.iter().map(|m| m + 1).collect();
     order.rotate_left(first);
     let mut segments = Vec::new();
-    for (i, r) in complete.iter().enumerate() {
-        let p = i % period;
+    for &(i, p) in &aligned {
+        let r = complete[i];
         let mut at = r.1;
         for s in slots.iter().filter(|s| s.0 == p) {
             let end = at + (r.2 - r.1) * s.1;
