@@ -139,6 +139,8 @@ pub fn read(path: &Path, n: usize) -> Result<HeardRecording, String> {
             .into(),
         sample_rate_hz: (1.0 / h).round() as u32,
         trace,
+        look_alike: Vec::new(),
+        picture: None,
     })
 }
 

@@ -73,6 +73,9 @@ pub fn caption(file: &str) -> Option<&'static str> {
         "curvature.svg" => {
             "The inset of the paper's Fig. 5C: the learner's path curvature (blue) with the teacher's superimposed (orange) in three windows, shifted by the lag D(t) picks; they coincide more as the learner learns. Numbers: curvature.csv."
         }
+        "seen.svg" => {
+            "What was recognised in the recorded or watched teacher: the segmentation into motifs (the stripe) over what it was read from — the recording's spectrogram, or the path's turn rate with the motif table's turn rates dashed."
+        }
         "spectrogram.svg" => {
             "Teacher (A) and learner (B) sound as log-frequency spectrograms, with the motifs heard in them as a stripe underneath."
         }

@@ -215,6 +215,9 @@ pub fn run_observed(
     }
     activity.finish(&mut dir)?;
     outputs.write_network_figures(&mut dir, time_unit(cfg, &prepared))?;
+    if let Some(picture) = prepared.heard.as_ref().and_then(|h| h.picture.as_ref()) {
+        dir.write("seen.svg", picture.as_bytes())?;
+    }
     summary.files = dir.written().to_vec();
     summary.files.push("summary.json".into());
     summary.files.push("report.html".into());

@@ -228,6 +228,13 @@ pub struct RecordingSummary {
     pub heard_durations_s: Vec<f64>,
     /// The segmentation.
     pub segments: Vec<SegmentSummary>,
+    /// The order seen, 1-based (the same as `heard_order`, by the name a path's reader expects).
+    pub seen_order: Vec<usize>,
+    /// Mean duration per motif seen, s (the same as `heard_durations_s`).
+    pub seen_durations_s: Vec<f64>,
+    /// Motifs (1-based) that look or sound alike and cannot be told apart: each segment of
+    /// such a group in the cycle was assigned the group's next motif in table order.
+    pub look_alike: Vec<Vec<usize>>,
 }
 
 impl RecordingSummary {
@@ -241,6 +248,13 @@ impl RecordingSummary {
             glide_s: h.glide_s,
             heard_order: h.order.clone(),
             heard_durations_s: h.durations_s.clone(),
+            seen_order: h.order.clone(),
+            seen_durations_s: h.durations_s.clone(),
+            look_alike: h
+                .look_alike
+                .iter()
+                .map(|g| g.iter().map(|m| m + 1).collect())
+                .collect(),
             segments: h
                 .segments
                 .iter()

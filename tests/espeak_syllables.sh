@@ -99,4 +99,17 @@ fi
 echo "$msg" | grep -q "none of the 5 motif sounds is found in it" || { echo "unexpected: $msg"; exit 1; }
 [ ! -e hiss-out ] || { echo "a refused recording left outputs"; exit 1; }
 echo "white noise against the syllables: refused (${msg#*: })"
-echo "6 passed, 0 failed"
+# One cycle and a half only (fewer than two periods), and a recording without motif 4: refused.
+sox "${files[@]:0:8}" short.wav
+{ printf '[teacher]\nrecording = "short.wav"\n[learner]\nseed = 1\n[backend]\nkind = "audio"\nsample_rate_hz = 22050\n'; motifs; } > short.toml
+msg=$("$mimic" check short.toml 2>&1) && { echo "a recording of 1.6 periods was accepted"; exit 1; }
+echo "$msg" | grep -q "a recording needs at least two periods" || { echo "unexpected: $msg"; exit 1; }
+echo "1.6 periods: refused (${msg##*: })"
+without=()
+for f in "${files[@]}"; do case "$f" in seg4.wav|seg9.wav|seg14.wav|seg19.wav|seg24.wav|seg29.wav) ;; *) without+=("$f") ;; esac; done
+sox "${without[@]}" without.wav
+{ printf '[teacher]\nrecording = "without.wav"\n[learner]\nseed = 1\n[backend]\nkind = "audio"\nsample_rate_hz = 22050\n'; motifs; } > without.toml
+msg=$("$mimic" check without.toml 2>&1) && { echo "a recording without motif 4 was accepted"; exit 1; }
+echo "$msg" | grep -q "motif 4 is never found in it" || { echo "unexpected: $msg"; exit 1; }
+echo "without motif 4: refused (${msg#*without.wav: })"
+echo "8 passed, 0 failed"

@@ -193,4 +193,10 @@ pub struct HeardRecording {
     pub why: String,
     /// The recording's sample rate, Hz.
     pub sample_rate_hz: u32,
+    /// Groups of motifs (0-based) that look or sound alike and cannot be told apart in a
+    /// recording (a path's straights); empty when every motif is told apart.
+    pub look_alike: Vec<Vec<usize>>,
+    /// A picture of the recognition (SVG): the segmentation over what it was read from (a
+    /// spectrogram, a path's turn rate), written as `seen.svg`.
+    pub picture: Option<String>,
 }

@@ -79,6 +79,12 @@ fn listen_by_templates(
     let at = |why: String| format!("{}: {why}", file.display());
     let segs = crate::templates::recognise(&wav.to_mono(), wav.sample_rate as f64, &cfg.sounds)
         .map_err(at)?;
+    if let Some(m) = (0..n).find(|&m| !segs.iter().any(|s| s.motif == m)) {
+        return Err(at(format!(
+            "motif {} is never found in it (its template matches no stretch of the recording): a recording must show every motif",
+            m + 1
+        )));
+    }
     let Some((order0, durations)) = rhythm(&segs, n) else {
         let heard: Vec<String> = segs
             .iter()
@@ -91,6 +97,7 @@ fn listen_by_templates(
             heard.join(" ")
         )));
     };
+    two_periods(&segs, n).map_err(at)?;
     let mut order: Vec<usize> = order0.iter().map(|&j| j + 1).collect();
     let lowest = (0..order.len()).min_by_key(|&k| order[k]).unwrap_or(0);
     order.rotate_left(lowest);
@@ -115,7 +122,36 @@ fn listen_by_templates(
             1e3 * crate::templates::HOP_S
         ),
         sample_rate_hz: wav.sample_rate,
+        look_alike: Vec::new(),
+        picture: Some(seen_picture(wav, &segs, n)),
     })
+}
+
+/// A recording must show every motif at least twice over: two complete cycles between the
+/// partial first and last segments.
+fn two_periods(segs: &[Segment], n: usize) -> Result<(), String> {
+    let cycles = segs.len().saturating_sub(2) / n.max(1);
+    if cycles < 2 {
+        return Err(format!(
+            "shows {cycles} complete cycle(s) of its {n} motifs ({} segments): a recording needs at least two periods of what it shows",
+            segs.len()
+        ));
+    }
+    Ok(())
+}
+
+/// The recording's spectrogram with the segmentation found in it (`seen.svg`).
+fn seen_picture(wav: &crate::wav::Audio, segs: &[Segment], n: usize) -> String {
+    spectrogram_svg(
+        &[(
+            "The recording, with the motifs found in it",
+            &wav.to_mono(),
+            segs,
+        )],
+        wav.sample_rate as f64,
+        n,
+        None,
+    )
 }
 
 /// Read `file` and hear which motif of `cfg` plays when.
@@ -151,6 +187,7 @@ fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
             heard.join(" ")
         ));
     };
+    two_periods(&segs, n).map_err(|why| format!("{}: {why}", file.display()))?;
     // Written from the lowest motif, as orders are everywhere else.
     let mut order: Vec<usize> = order0.iter().map(|&j| j + 1).collect();
     let lowest = (0..order.len()).min_by_key(|&k| order[k]).unwrap_or(0);
@@ -189,6 +226,8 @@ fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
         listening,
         why,
         sample_rate_hz: wav.sample_rate,
+        look_alike: Vec::new(),
+        picture: Some(seen_picture(&wav, &segs, n)),
     })
 }
 

@@ -208,6 +208,7 @@ pub fn recognise(file: &Path, cfg: &RobotConfig) -> Result<HeardRecording, Strin
     }
     let (order, durations_s, segments) =
         cycle(&runs, &classes, cfg.motifs.len()).map_err(|m| format!("{name}: {m}"))?;
+    let picture = seen_picture(&t, &turn, &classes, &segments, cfg.motifs.len());
     Ok(HeardRecording {
         file: file.to_path_buf(),
         order,
@@ -236,7 +237,55 @@ pub fn recognise(file: &Path, cfg: &RobotConfig) -> Result<HeardRecording, Strin
                 .join("; ")
         ),
         sample_rate_hz: (1.0 / h).round() as u32,
+        look_alike: classes
+            .iter()
+            .filter(|c| c.2.len() > 1)
+            .map(|c| c.2.clone())
+            .collect(),
+        picture: Some(picture),
     })
+}
+
+/// `seen.svg`: the turn rate seen along the path, the motif table's turn rates dashed, and the
+/// segments found as a stripe coloured by motif.
+fn seen_picture(
+    t: &[f64],
+    turn: &[f64],
+    classes: &[LookAlike],
+    segments: &[HeardSegment],
+    n: usize,
+) -> String {
+    use engine::plot::{Chart, Interval, Series, color, figure};
+    let (start, end) = (t[0], t[t.len() - 1]);
+    let mut series = vec![Series::line(
+        "seen",
+        "#222",
+        t.iter().zip(turn).map(|(&a, &b)| (a, b)).collect(),
+    )];
+    for (k, c) in classes.iter().enumerate() {
+        series.push(Series::dashed(
+            class_name(c),
+            color(k, classes.len() + 1),
+            vec![(start, c.1), (end, c.1)],
+        ));
+    }
+    let chart = Chart {
+        title: "The path's turn rate (from its speed and curvature) and the motifs found in it; dashed: the table's turn rates".into(),
+        x_label: "time (s)".into(),
+        y_label: "turn rate (rad/s)".into(),
+        series,
+        stripe: segments
+            .iter()
+            .map(|s| Interval {
+                start: s.start_s,
+                end: s.end_s,
+                color: color(s.motif, n),
+                label: Some(format!("M{}", s.motif + 1)),
+            })
+            .collect(),
+        ..Default::default()
+    };
+    figure(&[chart], 1100.0, 340.0)
 }
 
 /// The derivative window blurs each switch over its width: between a left and a right turn the
