@@ -145,18 +145,9 @@ fn seen(cfg: &Config) -> Result<Prepared> {
     let _ = std::fs::remove_dir_all(&dir);
     let mut heard = heard?;
     heard.file = std::path::PathBuf::from(format!("{file} (the simulated teacher, as seen)"));
-    let order: Vec<i64> = heard.order.iter().map(|&j| j as i64).collect();
-    let pathway = wlc::Pathway::from_order(&order).map_err(|e| MimicError::Infeasible {
+    Prepared::of_heard(heard).map_err(|message| MimicError::Infeasible {
         file: cfg.path.clone(),
         key: "learner.observe",
-        message: e.to_string(),
-    })?;
-    Ok(Prepared {
-        teacher: crate::config::TeacherConfig {
-            order: heard.order.clone(),
-            pathway,
-            rhythm: crate::config::TeacherRhythm::Durations(heard.durations_s.clone()),
-        },
-        heard: Some(heard),
+        message,
     })
 }

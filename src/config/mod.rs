@@ -213,6 +213,25 @@ pub struct Prepared {
     pub heard: Option<HeardRecording>,
 }
 
+impl Prepared {
+    /// The teacher a recording shows: its order, and a rhythm of its durations to calibrate to.
+    ///
+    /// # Errors
+    /// An order that is not one cycle through every motif, in words.
+    pub fn of_heard(heard: HeardRecording) -> std::result::Result<Self, String> {
+        let order: Vec<i64> = heard.order.iter().map(|&j| j as i64).collect();
+        let pathway = Pathway::from_order(&order).map_err(|e| e.to_string())?;
+        Ok(Prepared {
+            teacher: TeacherConfig {
+                order: heard.order.clone(),
+                pathway,
+                rhythm: TeacherRhythm::Durations(heard.durations_s.clone()),
+            },
+            heard: Some(heard),
+        })
+    }
+}
+
 impl Config {
     /// Read and validate a config file with the default plug-ins.
     ///
@@ -399,16 +418,7 @@ impl Config {
                     message,
                 };
                 let heard = crate::activity::read(file, *n).map_err(located)?;
-                let order: Vec<i64> = heard.order.iter().map(|&j| j as i64).collect();
-                let pathway = Pathway::from_order(&order).map_err(|e| located(e.to_string()))?;
-                Ok(Prepared {
-                    teacher: TeacherConfig {
-                        order: heard.order.clone(),
-                        pathway,
-                        rhythm: TeacherRhythm::Durations(heard.durations_s.clone()),
-                    },
-                    heard: Some(heard),
-                })
+                Prepared::of_heard(heard).map_err(located)
             }
             TeacherInput::Recording {
                 file,
@@ -426,16 +436,7 @@ impl Config {
                     Some(Err(message)) => return Err(located(message)),
                     None => return Err(located("the backend cannot read recordings".into())),
                 };
-                let order: Vec<i64> = heard.order.iter().map(|&j| j as i64).collect();
-                let pathway = Pathway::from_order(&order).map_err(|e| located(e.to_string()))?;
-                Ok(Prepared {
-                    teacher: TeacherConfig {
-                        order: heard.order.clone(),
-                        pathway,
-                        rhythm: TeacherRhythm::Durations(heard.durations_s.clone()),
-                    },
-                    heard: Some(heard),
-                })
+                Prepared::of_heard(heard).map_err(located)
             }
         }
     }

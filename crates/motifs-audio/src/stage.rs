@@ -98,23 +98,14 @@ fn listen_by_templates(
         )));
     };
     two_periods(&segs, n).map_err(at)?;
-    let mut order: Vec<usize> = order0.iter().map(|&j| j + 1).collect();
-    let lowest = (0..order.len()).min_by_key(|&k| order[k]).unwrap_or(0);
-    order.rotate_left(lowest);
+    let order = from_lowest(&order0);
     Ok(HeardRecording {
         file: file.to_path_buf(),
         order,
         durations_s: durations,
         trace: wlc::ActivityTrace::default(),
         frame_rate_hz: 1.0 / crate::templates::HOP_S,
-        segments: segs
-            .iter()
-            .map(|s| HeardSegment {
-                motif: s.motif,
-                start_s: s.start_s,
-                end_s: s.end_s,
-            })
-            .collect(),
+        segments: as_heard(&segs),
         glide_s: 0.0,
         listening: Listening::Segmentation,
         why: format!(
@@ -138,6 +129,25 @@ fn two_periods(segs: &[Segment], n: usize) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+/// A cycle of motifs (0-based) as users write it: 1-based, from the lowest motif.
+fn from_lowest(cycle: &[usize]) -> Vec<usize> {
+    let mut order: Vec<usize> = cycle.iter().map(|&j| j + 1).collect();
+    let lowest = (0..order.len()).min_by_key(|&k| order[k]).unwrap_or(0);
+    order.rotate_left(lowest);
+    order
+}
+
+/// The segments as the engine's plug-in API carries them.
+fn as_heard(segs: &[Segment]) -> Vec<HeardSegment> {
+    segs.iter()
+        .map(|s| HeardSegment {
+            motif: s.motif,
+            start_s: s.start_s,
+            end_s: s.end_s,
+        })
+        .collect()
 }
 
 /// The recording's spectrogram with the segmentation found in it (`seen.svg`).
@@ -188,10 +198,7 @@ fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
         ));
     };
     two_periods(&segs, n).map_err(|why| format!("{}: {why}", file.display()))?;
-    // Written from the lowest motif, as orders are everywhere else.
-    let mut order: Vec<usize> = order0.iter().map(|&j| j + 1).collect();
-    let lowest = (0..order.len()).min_by_key(|&k| order[k]).unwrap_or(0);
-    order.rotate_left(lowest);
+    let order = from_lowest(&order0);
     let glide = median_glide_s(&trace);
     let (listening, why) = if glide >= WLC_GLIDE_S {
         (
@@ -214,14 +221,7 @@ fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
         durations_s: durations,
         trace,
         frame_rate_hz: 1.0 / crate::listen::HOP_S,
-        segments: segs
-            .iter()
-            .map(|s| HeardSegment {
-                motif: s.motif,
-                start_s: s.start_s,
-                end_s: s.end_s,
-            })
-            .collect(),
+        segments: as_heard(&segs),
         glide_s: glide,
         listening,
         why,
