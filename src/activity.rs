@@ -21,9 +21,12 @@ const HYSTERESIS: f64 = 0.02;
 /// A file that cannot be read or whose header is not `t,x1,…,xn` with n ≥ 3, in words that
 /// name the file.
 pub fn motif_count(path: &Path) -> Result<usize, String> {
-    let text = std::fs::read_to_string(path)
+    use std::io::BufRead;
+    let mut first = String::new();
+    std::fs::File::open(path)
+        .and_then(|f| std::io::BufReader::new(f).read_line(&mut first))
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    header(path, text.lines().next().unwrap_or(""))
+    header(path, &first)
 }
 
 fn header(path: &Path, line: &str) -> Result<usize, String> {
@@ -114,7 +117,7 @@ pub fn read(path: &Path, n: usize) -> Result<HeardRecording, String> {
         }
         trace.t.push(values[0]);
         trace.x.push(values[1..].to_vec());
-        check_time(&trace.t, line_no).map_err(|m| at(line_no, m))?;
+        check_time(&trace.t).map_err(|m| at(line_no, m))?;
     }
     if trace.t.len() < 3 {
         return Err(format!(
@@ -146,7 +149,7 @@ pub fn read(path: &Path, n: usize) -> Result<HeardRecording, String> {
 
 /// The last sample's time against the ones before: increasing, at the spacing of the first
 /// step (to 1e-6 of it, what a CSV's decimal times keep).
-fn check_time(t: &[f64], _line: usize) -> Result<(), String> {
+fn check_time(t: &[f64]) -> Result<(), String> {
     let k = t.len();
     if k < 2 {
         return Ok(());

@@ -26,12 +26,12 @@ pub struct Plan {
 /// a sample interval, a run whose work or outputs would pass the documented limits (unless
 /// `allow_large`).
 pub fn plan(cfg: &Config, allow_large: bool) -> Result<Plan> {
-    let mut prepared = cfg.prepare()?;
-    let mut teacher = Teacher::from_config(cfg, &prepared.teacher)?;
-    if cfg.learner.as_ref().is_some_and(|l| l.behaviour) {
-        prepared = seen(cfg)?;
-        teacher = Teacher::from_config(cfg, &prepared.teacher)?;
-    }
+    let prepared = if cfg.learner.as_ref().is_some_and(|l| l.behaviour) {
+        seen(cfg)?
+    } else {
+        cfg.prepare()?
+    };
+    let teacher = Teacher::from_config(cfg, &prepared.teacher)?;
     let period_s = teacher.period_s();
     let infeasible = |key: &'static str, message: String| MimicError::Infeasible {
         file: cfg.path.clone(),

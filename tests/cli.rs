@@ -55,22 +55,18 @@ fn run_ok(config: &str, name: &str, extra: &[&str]) -> PathBuf {
 /// Rust debug text that cites the paper and captions each picture.
 fn assert_pictures_read_well(out: &Path) {
     let report = std::fs::read_to_string(out.join("report.html")).unwrap();
-    for entry in std::fs::read_dir(out).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "svg") {
-            let problems = engine::layout::check(&std::fs::read_to_string(&path).unwrap());
-            assert!(
-                problems.is_empty(),
-                "{}:\n{}",
-                path.display(),
-                problems.join("\n")
-            );
-            let name = path.file_name().unwrap().to_str().unwrap();
-            assert!(
-                report.contains(&format!("<b>{name}</b>")),
-                "{name} not in the report"
-            );
-        }
+    for (path, problems) in engine::layout::check_folder(out).unwrap() {
+        assert!(
+            problems.is_empty(),
+            "{}:\n{}",
+            path.display(),
+            problems.join("\n")
+        );
+        let name = path.file_name().unwrap().to_str().unwrap();
+        assert!(
+            report.contains(&format!("<b>{name}</b>")),
+            "{name} not in the report"
+        );
     }
     for debug in ["Some(", "None", "Ok(", "Err(", "[1.0,"] {
         assert!(!report.contains(debug), "report.html shows {debug:?}");

@@ -19,12 +19,7 @@ fi
 if ! sox -h 2>&1 | grep "AUDIO FILE FORMATS" | grep -qw mp3; then
   apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libsox-fmt-mp3 >/dev/null
 fi
-mimic=${1:-}
-if [ -z "$mimic" ]; then
-  cargo build --quiet --bin mimic
-  mimic=$root/target/debug/mimic
-fi
-case "$mimic" in /*) ;; *) mimic=$root/$mimic ;; esac
+source tests/mimic_binary.sh
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"

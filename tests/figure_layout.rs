@@ -178,19 +178,15 @@ fn shift_y(entry: &str, shift: f64) -> String {
 #[test]
 fn the_readme_pictures_are_laid_out_cleanly() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/img");
-    let mut seen = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "svg") {
-            let problems = engine::layout::check(&std::fs::read_to_string(&path).unwrap());
-            assert!(
-                problems.is_empty(),
-                "{}:\n{}",
-                path.display(),
-                problems.join("\n")
-            );
-            seen += 1;
-        }
+    let checked = engine::layout::check_folder(&dir).unwrap();
+    for (path, problems) in &checked {
+        assert!(
+            problems.is_empty(),
+            "{}:\n{}",
+            path.display(),
+            problems.join("\n")
+        );
     }
+    let seen = checked.len();
     assert!(seen >= 5, "{seen} pictures in docs/img");
 }

@@ -5,11 +5,7 @@
 # Usage: tests/activity/scipy_teacher.sh [MIMIC_BINARY]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-mimic=${1:-}
-if [ -z "$mimic" ]; then
-  cargo build --quiet --bin mimic
-  mimic=target/debug/mimic
-fi
+source tests/mimic_binary.sh
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 python3 -m venv "$work/venv"

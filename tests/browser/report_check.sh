@@ -11,11 +11,7 @@ root=$(pwd)
 if ! command -v chromium >/dev/null 2>&1; then
   apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium fonts-dejavu-core >/dev/null
 fi
-mimic=${1:-}
-if [ -z "$mimic" ]; then
-  cargo build --quiet --bin mimic --example custom_backend
-  mimic=target/debug/mimic
-fi
+MIMIC_BUILD_EXTRA="--example custom_backend" source tests/mimic_binary.sh
 led=$(dirname "$mimic")/examples/custom_backend
 art=target/browser-reports
 rm -rf "$art"

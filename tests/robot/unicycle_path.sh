@@ -7,11 +7,7 @@
 # Usage: tests/robot/unicycle_path.sh [MIMIC_BINARY]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-mimic=${1:-}
-if [ -z "$mimic" ]; then
-  cargo build --quiet --bin mimic
-  mimic=target/debug/mimic
-fi
+source tests/mimic_binary.sh
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 truth=$(python3 tests/robot/unicycle_path.py "$work/poses.csv" 8)

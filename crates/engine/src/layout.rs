@@ -154,6 +154,37 @@ pub fn check(svg: &str) -> Vec<String> {
     problems
 }
 
+/// [`check`] for every `.svg` file in `dir`, in name order: each file with its problems (an
+/// empty list when it is clean).
+///
+/// ```
+/// let dir = std::env::temp_dir().join("engine-doc-layout-folder");
+/// std::fs::create_dir_all(&dir).unwrap();
+/// std::fs::write(dir.join("a.svg"), r#"<svg width="50" height="20"><text x="45" y="10" font-size="10">wide</text></svg>"#).unwrap();
+/// let checked = engine::layout::check_folder(&dir).unwrap();
+/// assert_eq!(checked.len(), 1);
+/// assert_eq!(checked[0].1.len(), 1);
+/// ```
+///
+/// # Errors
+/// A folder or a picture that cannot be read.
+pub fn check_folder(
+    dir: &std::path::Path,
+) -> std::io::Result<Vec<(std::path::PathBuf, Vec<String>)>> {
+    let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(dir)?
+        .map(|e| e.map(|e| e.path()))
+        .collect::<std::io::Result<_>>()?;
+    files.retain(|p| p.extension().is_some_and(|e| e == "svg"));
+    files.sort();
+    files
+        .into_iter()
+        .map(|p| {
+            let problems = check(&std::fs::read_to_string(&p)?);
+            Ok((p, problems))
+        })
+        .collect()
+}
+
 fn show(b: &Bounds) -> String {
     format!(
         "[{:.0}, {:.0}]–[{:.0}, {:.0}]",

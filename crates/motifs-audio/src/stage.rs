@@ -85,20 +85,7 @@ fn listen_by_templates(
             m + 1
         )));
     }
-    let Some((order0, durations)) = rhythm(&segs, n) else {
-        let heard: Vec<String> = segs
-            .iter()
-            .take(24)
-            .map(|s| (s.motif + 1).to_string())
-            .collect();
-        return Err(at(format!(
-            "no complete cycle through all {n} motifs found by their templates (found {} segments: {} …); the recording must hold at least one full cycle between a first and a last partial one",
-            segs.len(),
-            heard.join(" ")
-        )));
-    };
-    two_periods(&segs, n).map_err(at)?;
-    let order = from_lowest(&order0);
+    let (order, durations) = cycle_of(&segs, n, "found by their templates").map_err(at)?;
     Ok(HeardRecording {
         file: file.to_path_buf(),
         order,
@@ -118,9 +105,23 @@ fn listen_by_templates(
     })
 }
 
-/// A recording must show every motif at least twice over: two complete cycles between the
+/// The cycle the segments follow (1-based, from the lowest motif) and the mean duration of
+/// each motif; `how` says how the segments were found, for the message. A recording must show
+/// a complete cycle, and every motif at least twice over: two complete cycles between the
 /// partial first and last segments.
-fn two_periods(segs: &[Segment], n: usize) -> Result<(), String> {
+fn cycle_of(segs: &[Segment], n: usize, how: &str) -> Result<(Vec<usize>, Vec<f64>), String> {
+    let Some((order0, durations)) = rhythm(segs, n) else {
+        let found: Vec<String> = segs
+            .iter()
+            .take(24)
+            .map(|s| (s.motif + 1).to_string())
+            .collect();
+        return Err(format!(
+            "no complete cycle through all {n} motifs {how} (found {} segments: {} …); the recording must hold at least one full cycle between a first and a last partial one",
+            segs.len(),
+            found.join(" ")
+        ));
+    };
     let cycles = segs.len().saturating_sub(2) / n.max(1);
     if cycles < 2 {
         return Err(format!(
@@ -128,7 +129,7 @@ fn two_periods(segs: &[Segment], n: usize) -> Result<(), String> {
             segs.len()
         ));
     }
-    Ok(())
+    Ok((from_lowest(&order0), durations))
 }
 
 /// A cycle of motifs (0-based) as users write it: 1-based, from the lowest motif.
@@ -184,21 +185,8 @@ fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
     let n = cfg.sounds.len();
     unheard_sound(&wav, &trace, n).map_err(|why| format!("{}: {why}", file.display()))?;
     let segs = segments(&trace, 0.1, 0.03);
-    let Some((order0, durations)) = rhythm(&segs, n) else {
-        let heard: Vec<String> = segs
-            .iter()
-            .take(24)
-            .map(|s| (s.motif + 1).to_string())
-            .collect();
-        return Err(format!(
-            "no complete cycle through all {n} motifs heard in {} (heard {} segments: {} …); the recording must hold at least one full cycle between a first and a last partial one",
-            file.display(),
-            segs.len(),
-            heard.join(" ")
-        ));
-    };
-    two_periods(&segs, n).map_err(|why| format!("{}: {why}", file.display()))?;
-    let order = from_lowest(&order0);
+    let (order, durations) =
+        cycle_of(&segs, n, "heard").map_err(|why| format!("{}: {why}", file.display()))?;
     let glide = median_glide_s(&trace);
     let (listening, why) = if glide >= WLC_GLIDE_S {
         (
