@@ -1,7 +1,7 @@
 //! Switch times, on-times and the period, measured on the dense output (paper Fig. 2B).
 
 use crate::error::{Result, WlcError};
-use crate::integrate::{Solver, Tolerances};
+use crate::integrate::{ActiveSetSolver, Integration, Solver, Tolerances};
 use crate::network::{LogSystem, Network};
 
 /// A change of the most active neuron ("winner", paper eq. 24) at time `t`.
@@ -49,19 +49,19 @@ impl SwitchTracker {
     }
 
     /// Examine the solver's last step and push every switch inside it, in time order.
-    pub fn scan<S: LogSystem>(&mut self, solver: &Solver<S>, out: &mut Vec<Switch>) {
+    pub fn scan<T: Trajectory>(&mut self, solver: &T, out: &mut Vec<Switch>) {
         let t_hi = solver.t();
         let mut t_lo = solver.t_prev();
-        let n = solver.u().len();
         loop {
             let w = self.winner;
-            let u_w_hi = solver.u()[w];
+            let u_w_hi = solver.u_end(w);
             let mut earliest: Option<(f64, usize)> = None;
-            for k in 0..n {
-                if k == w || solver.u()[k] <= u_w_hi {
+            for c in 0..solver.contenders() {
+                let k = solver.contender(c);
+                if k == w || solver.u_end(k) <= u_w_hi {
                     continue;
                 }
-                let g = |t: f64| solver.dense_u_component(k, t) - solver.dense_u_component(w, t);
+                let g = |t: f64| solver.u_at(k, t) - solver.u_at(w, t);
                 if g(t_lo) >= 0.0 {
                     continue; // a tie at the start of the interval was handled already
                 }
@@ -79,6 +79,45 @@ impl SwitchTracker {
                 None => return,
             }
         }
+    }
+}
+
+/// What the switch detector reads of an integrator's last accepted step `[t_prev, t]`: the
+/// neurons that can be on, and each one's `u = ln x` at the step's end and on its dense output.
+/// Implemented by [`Solver`] (every neuron) and [`crate::ActiveSetSolver`] (its active set).
+pub trait Trajectory {
+    /// End of the last step.
+    fn t(&self) -> f64;
+    /// Start of the last step.
+    fn t_prev(&self) -> f64;
+    /// How many neurons can be the winner.
+    fn contenders(&self) -> usize;
+    /// The `k`-th of them (a neuron index).
+    fn contender(&self, k: usize) -> usize;
+    /// `u_i` at the end of the step.
+    fn u_end(&self, i: usize) -> f64;
+    /// `u_i(t)` on the step's dense output, `t` in `[t_prev, t]`.
+    fn u_at(&self, i: usize, t: f64) -> f64;
+}
+
+impl<S: LogSystem> Trajectory for Solver<S> {
+    fn t(&self) -> f64 {
+        Solver::t(self)
+    }
+    fn t_prev(&self) -> f64 {
+        Solver::t_prev(self)
+    }
+    fn contenders(&self) -> usize {
+        self.u().len()
+    }
+    fn contender(&self, k: usize) -> usize {
+        k
+    }
+    fn u_end(&self, i: usize) -> f64 {
+        self.u()[i]
+    }
+    fn u_at(&self, i: usize, t: f64) -> f64 {
+        self.dense_u_component(i, t)
     }
 }
 
@@ -134,6 +173,7 @@ fn find_root(g: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 /// | `max_quiet` | 5000 | model time without a switch after which the network counts as settled |
 /// | `tolerances` | [`Tolerances::default`] | integrator settings |
 /// | `x0` | `None` | initial state; default [`initial_state`] |
+/// | `integration` | `Full` | how a [`Network`] is integrated ([`Integration`]) |
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeasureOptions {
     /// Full cycles discarded as start-up transient.
@@ -144,6 +184,8 @@ pub struct MeasureOptions {
     pub tolerances: Tolerances,
     /// Initial activity; `None` for [`initial_state`].
     pub x0: Option<Vec<f64>>,
+    /// Full or active-set integration ([`Integration`]); for a [`Network`] only.
+    pub integration: Integration,
 }
 
 impl Default for MeasureOptions {
@@ -153,6 +195,7 @@ impl Default for MeasureOptions {
             max_quiet: 5000.0,
             tolerances: Tolerances::default(),
             x0: None,
+            integration: Integration::Full,
         }
     }
 }
@@ -207,7 +250,13 @@ pub fn measure_durations(net: &Network, opts: &MeasureOptions) -> Result<Duratio
         Some(x) => x.clone(),
         None => initial_state(net.len(), 0, net.epsilon()),
     };
-    measure_system(net.clone(), &x0, opts)
+    match opts.integration.resolve(net.epsilon(), net.len()) {
+        Integration::ActiveSet => {
+            let mut solver = ActiveSetSolver::new(net.clone(), 0.0, &x0, opts.tolerances)?;
+            measure_on(&mut solver, ActiveSetSolver::step, &x0, opts)
+        }
+        _ => measure_system(net.clone(), &x0, opts),
+    }
 }
 
 /// [`measure_durations`] for any [`LogSystem`] (e.g. a [`crate::DenseNetwork`]).
@@ -219,8 +268,18 @@ pub fn measure_system<S: LogSystem>(
     x0: &[f64],
     opts: &MeasureOptions,
 ) -> Result<Durations> {
-    let n = system.dim();
     let mut solver = Solver::new(system, 0.0, x0, opts.tolerances)?;
+    measure_on(&mut solver, Solver::step, x0, opts)
+}
+
+/// The measurement on any stepping [`Trajectory`].
+fn measure_on<T: Trajectory>(
+    solver: &mut T,
+    step: impl Fn(&mut T) -> Result<f64>,
+    x0: &[f64],
+    opts: &MeasureOptions,
+) -> Result<Durations> {
+    let n = x0.len();
     let mut tracker = SwitchTracker::new(x0);
     let mut switches: Vec<Switch> = Vec::new();
     // Cycle boundaries: onsets of the first neuron that switches on.
@@ -230,8 +289,8 @@ pub fn measure_system<S: LogSystem>(
     let needed = opts.transient_cycles + 3;
     while boundaries.len() < needed {
         let before = switches.len();
-        solver.step()?;
-        tracker.scan(&solver, &mut switches);
+        step(solver)?;
+        tracker.scan(solver, &mut switches);
         for (idx, s) in switches.iter().enumerate().skip(before) {
             last_event = s.t;
             let r = *reference.get_or_insert(s.to);

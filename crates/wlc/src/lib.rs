@@ -41,11 +41,13 @@ mod simd;
 
 pub use calibrate::{CalibrateOptions, Calibration, calibrate};
 pub use durations::{
-    Durations, MeasureOptions, Switch, SwitchTracker, argmax, initial_state, measure_durations,
-    measure_system,
+    Durations, MeasureOptions, Switch, SwitchTracker, Trajectory, argmax, initial_state,
+    measure_durations, measure_system,
 };
 pub use error::{Result, WlcError};
-pub use integrate::{Method, Solver, Stats, Tolerances};
+pub use integrate::{
+    ActiveSetSolver, Integration, Method, QuiescentLaw, Solver, Stats, Tolerances,
+};
 pub use motifs::{ActivityTrace, DynMotifs, Motifs, ReadActivity, WinnerLog, check_backend};
 pub use network::{Couplings, DenseNetwork, LogSystem, Network};
 pub use pathway::Pathway;

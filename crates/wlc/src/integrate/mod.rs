@@ -90,9 +90,12 @@ pub struct Stats {
     pub rhs_calls: usize,
 }
 
+mod active;
 mod dop853;
 mod dopri5;
 mod kernels;
+
+pub use active::{ActiveSetSolver, Integration, QuiescentLaw};
 
 use kernels::{combine, inverse_error_scale, scaled_square_sum, views, weighted};
 use std::cell::{Cell, RefCell};
@@ -254,26 +257,24 @@ impl<S: LogSystem> Solver<S> {
     ) -> Result<Self> {
         let n = system.dim();
         check_state(x0, n)?;
-        for (what, value) in [("atol", tol.atol), ("rtol", tol.rtol)] {
-            if !(0.0..1.0).contains(&value) {
-                return Err(WlcError::ParameterOutOfRange {
-                    what,
-                    value,
-                    allowed: "0 ≤ tolerance < 1",
-                });
-            }
-        }
-        if !(tol.atol + tol.rtol > 0.0) || !(tol.max_step > 0.0) {
-            return Err(WlcError::ParameterOutOfRange {
-                what: "atol + rtol and max_step",
-                value: tol.atol + tol.rtol,
-                allowed: "both > 0",
-            });
-        }
+        check_tolerances(tol)?;
         let u: Vec<f64> = x0.iter().map(|v| v.ln()).collect();
+        Ok(Self::from_log_state(system, t0, u, tol, method))
+    }
+
+    /// A solver started at `u0` itself (no round trip through `x`), tolerances already checked:
+    /// the active-set solver rebuilds its reduced system this way when its members change.
+    pub(crate) fn from_log_state(
+        system: S,
+        t0: f64,
+        u: Vec<f64>,
+        tol: Tolerances,
+        method: Method,
+    ) -> Self {
+        let n = u.len();
         let zeros = || vec![0.0; n];
         let extra = if method == Method::Dop853 { 3 } else { 0 };
-        Ok(Self {
+        Self {
             system,
             tol,
             method,
@@ -300,7 +301,24 @@ impl<S: LogSystem> Solver<S> {
             u,
             stats: Cell::new(Stats::default()),
             level: crate::simd::level(n),
-        })
+        }
+    }
+
+    /// The step-size controller's memory (next step, last error), carried over when the
+    /// active-set solver rebuilds its reduced system, so a rebuild does not restart at h = 0.01.
+    pub(crate) fn controller(&self) -> (f64, f64) {
+        (self.h, self.facold)
+    }
+
+    /// Restore what [`Solver::controller`] returned.
+    pub(crate) fn set_controller(&mut self, (h, facold): (f64, f64)) {
+        self.h = h.min(self.tol.max_step);
+        self.facold = facold;
+    }
+
+    /// The tolerances.
+    pub fn tolerances(&self) -> Tolerances {
+        self.tol
     }
 
     /// The Runge–Kutta pair in use.
@@ -785,6 +803,26 @@ fn evaluate_all(c: &[Vec<f64>], s: f64, out: &mut [f64]) {
     for (o, &c0) in out.iter_mut().zip(&c[0][..n]) {
         *o = c0 + s * *o;
     }
+}
+
+fn check_tolerances(tol: Tolerances) -> Result<()> {
+    for (what, value) in [("atol", tol.atol), ("rtol", tol.rtol)] {
+        if !(0.0..1.0).contains(&value) {
+            return Err(WlcError::ParameterOutOfRange {
+                what,
+                value,
+                allowed: "0 ≤ tolerance < 1",
+            });
+        }
+    }
+    if !(tol.atol + tol.rtol > 0.0) || !(tol.max_step > 0.0) {
+        return Err(WlcError::ParameterOutOfRange {
+            what: "atol + rtol and max_step",
+            value: tol.atol + tol.rtol,
+            allowed: "both > 0",
+        });
+    }
+    Ok(())
 }
 
 fn check_state(x0: &[f64], n: usize) -> Result<()> {
