@@ -211,6 +211,11 @@ pub struct SweepFlags {
     /// Observation step in model time units.
     #[arg(long, default_value_t = 0.1, allow_hyphen_values = true)]
     pub dt: f64,
+    /// How each teacher is integrated: full (every neuron under DOP853), active-set (the
+    /// moving neurons in full, the quiescent ones by their shared law) or auto (active-set
+    /// where ε ≤ 1e-4 and n ≥ 16).
+    #[arg(long, default_value = "auto", value_parser = parse_integration)]
+    pub integration: wlc::Integration,
     /// CSV file of one row per teacher, written as each finishes.
     #[arg(long, default_value = "sweep.csv")]
     pub out: PathBuf,
@@ -228,6 +233,16 @@ pub struct SweepFlags {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// `--integration`'s value, or an error naming the choices.
+fn parse_integration(value: &str) -> std::result::Result<wlc::Integration, String> {
+    wlc::Integration::parse(value).ok_or_else(|| {
+        format!(
+            "unknown integration \"{value}\"; expected one of {}",
+            wlc::Integration::NAMES.join(", ")
+        )
+    })
 }
 
 fn sweep_command(args: SweepArgs) -> Result<()> {
@@ -255,6 +270,7 @@ fn sweep_command(args: SweepArgs) -> Result<()> {
         epsilon: f.epsilon,
         dt: f.dt,
         progress: !f.quiet,
+        integration: f.integration,
     };
     let shard = match &f.shard {
         Some(s) => s.parse()?,

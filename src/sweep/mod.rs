@@ -14,7 +14,9 @@ use learning::LearnerConfig;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use wlc::{Couplings, MeasureOptions, Network, Pathway, initial_state, measure_durations};
+use wlc::{
+    Couplings, Integration, MeasureOptions, Network, Pathway, initial_state, measure_durations,
+};
 
 /// Settings of a sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,6 +35,8 @@ pub struct SweepOptions {
     pub dt: f64,
     /// Show a progress bar.
     pub progress: bool,
+    /// How each teacher is integrated (`Auto`: the active set where its law holds).
+    pub integration: Integration,
 }
 
 /// One teacher's outcome.
@@ -69,11 +73,16 @@ pub fn one_teacher(n: usize, seed: u64, opts: &SweepOptions) -> Result<SweepRow>
         .map(|_| rng.random_range(crate::config::GAMMA0_RANGE.0..crate::config::GAMMA0_RANGE.1))
         .collect();
     let teacher = Network::new(pathway, Couplings::teacher(alpha)?, opts.epsilon)?;
-    let period = measure_durations(&teacher, &MeasureOptions::default())?.period;
+    let measure = MeasureOptions {
+        integration: opts.integration,
+        ..MeasureOptions::default()
+    };
+    let period = measure_durations(&teacher, &measure)?.period;
     let first = rng.random_range(0..n);
     let cfg = LearnerConfig::new(opts.epsilon, gamma0);
     let watch_opts = WatchOptions {
         dt: opts.dt,
+        integration: opts.integration,
         ..Default::default()
     };
     let out = watch(
@@ -123,7 +132,8 @@ pub fn derive_seed(base: u64, n: usize, k: u64) -> u64 {
 /// ```
 /// use mimic::sweep::{SweepOptions, derive_seed, teachers};
 /// let opts = SweepOptions { sizes: vec![3, 5], count: 2, seed: 7,
-///     alpha_range: (0.1, 0.9), epsilon: 1e-4, dt: 0.1, progress: false };
+///     alpha_range: (0.1, 0.9), epsilon: 1e-4, dt: 0.1, progress: false,
+///     integration: wlc::Integration::Auto };
 /// assert_eq!(teachers(&opts)[3], (5, derive_seed(7, 5, 1)));
 /// ```
 pub fn teachers(opts: &SweepOptions) -> Vec<(usize, u64)> {

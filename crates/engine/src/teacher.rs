@@ -1,6 +1,8 @@
 //! What the learner watches: a simulated teacher network, or an activity recorded elsewhere.
 
-use wlc::{ActivityTrace, Network, Result, Solver, Switch, SwitchTracker, Tolerances};
+use wlc::{
+    ActivityTrace, Integration, Network, NetworkSolver, Result, Switch, SwitchTracker, Tolerances,
+};
 
 /// The teacher of a run.
 ///
@@ -25,7 +27,7 @@ pub enum TeacherSource {
 /// A simulated teacher.
 #[derive(Debug, Clone)]
 pub struct NetworkTeacher {
-    solver: Solver<Network>,
+    solver: NetworkSolver,
     tracker: Option<SwitchTracker>,
     switches: Vec<Switch>,
     first_winner: usize,
@@ -46,8 +48,29 @@ impl TeacherSource {
     /// # Errors
     /// An initial state the integrator cannot take.
     pub fn network(network: Network, x0: &[f64]) -> Result<Self> {
+        Self::network_with(network, x0, Integration::Full)
+    }
+
+    /// [`TeacherSource::network`] integrated the chosen way ([`Integration`]: the full
+    /// integrator, the active set, or `Auto`).
+    ///
+    /// ```
+    /// use engine::TeacherSource;
+    /// use wlc::{Couplings, Integration, Network, Pathway, initial_state};
+    /// let net = Network::new(Pathway::ascending(40).unwrap(),
+    ///     Couplings::teacher(vec![0.5; 40]).unwrap(), 1e-4).unwrap();
+    /// let x0 = initial_state(40, 0, 1e-4);
+    /// let mut teacher = TeacherSource::network_with(net, &x0, Integration::ActiveSet).unwrap();
+    /// let mut x = [0.0; 40];
+    /// teacher.activity(0.0, 30.0, &mut x).unwrap();
+    /// assert!(x.iter().all(|&v| v > 0.0 && v < 1.0 + 1e-4));
+    /// ```
+    ///
+    /// # Errors
+    /// An initial state the integrator cannot take.
+    pub fn network_with(network: Network, x0: &[f64], integration: Integration) -> Result<Self> {
         Ok(Self::Network(Box::new(NetworkTeacher {
-            solver: Solver::new(network, 0.0, x0, Tolerances::default())?,
+            solver: NetworkSolver::new(network, 0.0, x0, Tolerances::default(), integration)?,
             tracker: Some(SwitchTracker::new(x0)),
             switches: Vec::new(),
             first_winner: wlc::argmax(x0),
@@ -73,7 +96,7 @@ impl TeacherSource {
     /// Number of neurons (motifs).
     pub fn len(&self) -> usize {
         match self {
-            Self::Network(t) => t.solver.u().len(),
+            Self::Network(t) => t.solver.len(),
             Self::Recorded(r) => r.trace.x.first().map_or(0, Vec::len),
         }
     }

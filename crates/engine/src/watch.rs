@@ -17,6 +17,7 @@ use wlc::Network;
 /// | `dt` | 0.05 | observation step, model time units |
 /// | `max_periods` | n + 40 | give up after this many teacher periods (by the learner's count) |
 /// | `gamma_tol` | 1e-3 | stop once max_j \|γ_j − α_j\| is below this with the right wiring |
+/// | `integration` | `Full` | how the teacher network is integrated ([`wlc::Integration`]) |
 #[derive(Debug, Clone, PartialEq)]
 pub struct WatchOptions {
     /// Observation step.
@@ -25,6 +26,8 @@ pub struct WatchOptions {
     pub max_periods: Option<usize>,
     /// Timing tolerance at which to stop.
     pub gamma_tol: f64,
+    /// How the teacher is integrated.
+    pub integration: wlc::Integration,
 }
 
 impl Default for WatchOptions {
@@ -33,6 +36,7 @@ impl Default for WatchOptions {
             dt: 0.05,
             max_periods: None,
             gamma_tol: 1e-3,
+            integration: wlc::Integration::Full,
         }
     }
 }
@@ -125,7 +129,7 @@ pub fn watch(
     let mut margins = Margins::default();
     let mut periods_to_tol = None;
     let outcome = Run::new(
-        TeacherSource::network(teacher.clone(), x0)?.untracked(),
+        TeacherSource::network_with(teacher.clone(), x0, opts.integration)?.untracked(),
         Clock::steps(opts.dt),
     )
     .learner(learner, Observation::exact())

@@ -167,6 +167,7 @@ pub fn sweep_options(
         epsilon,
         dt,
         progress: false,
+        integration: wlc::Integration::Auto,
     }
 }
 

@@ -46,7 +46,7 @@ pub use durations::{
 };
 pub use error::{Result, WlcError};
 pub use integrate::{
-    ActiveSetSolver, Integration, Method, QuiescentLaw, Solver, Stats, Tolerances,
+    ActiveSetSolver, Integration, Method, NetworkSolver, QuiescentLaw, Solver, Stats, Tolerances,
 };
 pub use motifs::{ActivityTrace, DynMotifs, Motifs, ReadActivity, WinnerLog, check_backend};
 pub use network::{Couplings, DenseNetwork, LogSystem, Network};

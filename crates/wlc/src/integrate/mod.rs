@@ -93,9 +93,11 @@ pub struct Stats {
 mod active;
 mod dop853;
 mod dopri5;
+mod either;
 mod kernels;
 
 pub use active::{ActiveSetSolver, Integration, QuiescentLaw};
+pub use either::NetworkSolver;
 
 use kernels::{combine, inverse_error_scale, scaled_square_sum, views, weighted};
 use std::cell::{Cell, RefCell};
