@@ -1,12 +1,12 @@
 //! Right-hand side and one-period integration, structured (O(n)) vs dense (faer), for
-//! n = 6, 13, 100, 1000, and the two Runge–Kutta pairs on one period. `cargo bench --bench
-//! network`.
+//! n = 6, 13, 100, 1000, the two Runge–Kutta pairs on one period, and the full integrator
+//! against the active set at n = 100 and 1000. `cargo bench --bench network`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use wlc::{
-    Couplings, DenseNetwork, LogSystem, MeasureOptions, Method, Network, Pathway, Solver,
-    Tolerances, initial_state, measure_durations,
+    ActiveSetSolver, Couplings, DenseNetwork, LogSystem, MeasureOptions, Method, Network, Pathway,
+    Solver, Tolerances, initial_state, measure_durations,
 };
 
 fn network(n: usize) -> Network {
@@ -94,5 +94,41 @@ fn one_period_by_method(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rhs, one_period, one_period_by_method);
+/// One period of the full integrator against the active set (`wlc::ActiveSetSolver`), both
+/// from the same start, in one run: the ratio is the active set's gain.
+fn one_period_by_integration(c: &mut Criterion) {
+    let mut g = c.benchmark_group("one_period_by_integration");
+    g.sample_size(10);
+    for n in [100, 1000] {
+        let net = network(n);
+        let period = measure_durations(&net, &MeasureOptions::default())
+            .unwrap()
+            .period;
+        let x0 = initial_state(n, 0, 1e-5);
+        let tol = Tolerances::default();
+        g.bench_with_input(BenchmarkId::new("full", n), &n, |b, _| {
+            b.iter(|| {
+                let mut s = Solver::new(net.clone(), 0.0, &x0, tol).unwrap();
+                s.advance_to(period).unwrap();
+                black_box(s.u()[0])
+            })
+        });
+        g.bench_with_input(BenchmarkId::new("active-set", n), &n, |b, _| {
+            b.iter(|| {
+                let mut s = ActiveSetSolver::new(net.clone(), 0.0, &x0, tol).unwrap();
+                s.advance_to(period).unwrap();
+                black_box(s.u_of(0))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    rhs,
+    one_period,
+    one_period_by_method,
+    one_period_by_integration
+);
 criterion_main!(benches);

@@ -9,7 +9,10 @@ ln x with its default pair (DOP853). Both runs' motif-1 onset times are checked 
 
 * the ratio at the same rtol (1e-8 for both), and
 * the ratio at equal accuracy: mimic at the loosest rtol of a ladder whose onset error is no
-  larger than SciPy's.
+  larger than SciPy's,
+
+for mimic's full integrator and for its active set (`wlc::ActiveSetSolver`), against one
+SciPy run per case.
 
 mimic's wall time is the shortest of 3 runs (10 for short cases) of the integration alone;
 SciPy's is one run.
@@ -32,12 +35,12 @@ EPS, RTOL = 1e-5, 1e-8
 LADDER = [1e-8, 2e-8, 5e-8, 1e-7, 2e-7, 5e-7, 1e-6]
 
 
-def mimic(n, periods, rtol=RTOL, method="dop853", repeats=None):
+def mimic(n, periods, rtol=RTOL, method="dop853", repeats=None, integration="full"):
     # Short runs are repeated more: their shortest time is the one free of the machine's noise.
     repeats = repeats or (10 if n * periods <= 10_000 else 3)
     out = subprocess.run(
         ["cargo", "run", "--quiet", "--release", "--example", "integrate_periods", "--",
-         str(n), str(periods), str(EPS), str(rtol), str(repeats), method],
+         str(n), str(periods), str(EPS), str(rtol), str(repeats), method, integration],
         check=True, capture_output=True, text=True).stdout
     return json.loads(out)
 
@@ -71,30 +74,41 @@ def scipy_run(m, periods):
     return onsets, wall, sol.nfev
 
 
+def equal_accuracy(n, periods, ref, s_err, integration):
+    """mimic at the loosest rtol of the ladder whose onset error is no larger than SciPy's."""
+    equal = mimic(n, periods, integration=integration)
+    for rtol in LADDER[1:]:
+        trial = mimic(n, periods, rtol, integration=integration)
+        trial["rtol"] = rtol
+        if max_rel(trial["onsets"], ref) > s_err:
+            break
+        equal = trial
+    return equal
+
+
 def main():
     cases = [tuple(int(v) for v in a.split(":")) for a in sys.argv[1:]] or [(13, 100), (1000, 1)]
-    print("| n | periods | SciPy DOP853 rtol 1e-8 (s) | its error | mimic rtol 1e-8 (s) | its error "
-          "| ratio | mimic at equal accuracy: rtol, (s), error | ratio |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| n | periods | integration | SciPy DOP853 rtol 1e-8 (s) | its error "
+          "| mimic rtol 1e-8 (s) | its error | ratio "
+          "| mimic at equal accuracy: rtol, (s), error | ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for n, periods in cases:
-        m = mimic(n, periods)
-        s_on, s_wall, _ = scipy_run(m, periods)
-        agree = max_rel(s_on, m["onsets"])
-        assert agree < 1e-5, f"n = {n}: SciPy and mimic onsets differ by {agree:.1e} relative"
-        ref = mimic(n, periods, 1e-12, "dopri5", repeats=1)["onsets"]
-        s_err, m_err = max_rel(s_on, ref), max_rel(m["onsets"], ref)
-        # The loosest tolerance whose error is still no larger than SciPy's.
-        equal = m
-        for rtol in LADDER[1:]:
-            trial = mimic(n, periods, rtol)
-            trial["rtol"] = rtol
-            if max_rel(trial["onsets"], ref) > s_err:
-                break
-            equal = trial
-        e_err = max_rel(equal["onsets"], ref)
-        print(f"| {n} | {periods} | {s_wall:.3f} | {s_err:.1e} | {m['wall_s']:.4f} | {m_err:.1e} "
-              f"| {s_wall / m['wall_s']:.0f}× | {equal.get('rtol', RTOL):.0e}, {equal['wall_s']:.4f}, "
-              f"{e_err:.1e} | {s_wall / equal['wall_s']:.0f}× |", flush=True)
+        ref = None
+        for integration in ["full", "active-set"]:
+            m = mimic(n, periods, integration=integration)
+            if ref is None:
+                s_on, s_wall, _ = scipy_run(m, periods)
+                ref = mimic(n, periods, 1e-12, "dopri5", repeats=1)["onsets"]
+                s_err = max_rel(s_on, ref)
+            agree = max_rel(s_on, m["onsets"])
+            assert agree < 1e-5, f"n = {n}: SciPy and mimic onsets differ by {agree:.1e} relative"
+            m_err = max_rel(m["onsets"], ref)
+            equal = equal_accuracy(n, periods, ref, s_err, integration)
+            e_err = max_rel(equal["onsets"], ref)
+            print(f"| {n} | {periods} | {integration} | {s_wall:.3f} | {s_err:.1e} "
+                  f"| {m['wall_s']:.4f} | {m_err:.1e} | {s_wall / m['wall_s']:.0f}× "
+                  f"| {equal.get('rtol', RTOL):.0e}, {equal['wall_s']:.4f}, {e_err:.1e} "
+                  f"| {s_wall / equal['wall_s']:.0f}× |", flush=True)
 
 
 if __name__ == "__main__":

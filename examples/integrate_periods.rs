@@ -2,16 +2,18 @@
 //! periods from a point on its limit cycle and print, as JSON, the start state, the onset
 //! times of motif 1 and the wall time of the integration alone.
 //!
-//! `cargo run --release --example integrate_periods -- N PERIODS EPSILON RTOL [REPEATS] [METHOD]`
+//! `cargo run --release --example integrate_periods -- N PERIODS EPSILON RTOL [REPEATS] [METHOD]
+//! [INTEGRATION]`
 //!
 //! The timed integration runs REPEATS times (default 3) and the shortest wall time is
 //! reported: the usual guard against a shared machine's noise. METHOD is `dop853` (default)
-//! or `dopri5`.
+//! or `dopri5`; INTEGRATION is `full` (default) or `active-set` (DOP853 on the active set,
+//! `wlc::ActiveSetSolver`).
 
 use std::time::Instant;
 use wlc::{
-    Couplings, MeasureOptions, Method, Network, Pathway, Solver, Switch, SwitchTracker, Tolerances,
-    initial_state, measure_durations,
+    ActiveSetSolver, Couplings, Integration, MeasureOptions, Method, Network, Pathway, Solver,
+    Stats, Switch, SwitchTracker, Tolerances, initial_state, measure_durations,
 };
 
 /// The α of the comparison: spread evenly over [0.2, 0.8] along the neurons.
@@ -32,6 +34,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         None | Some("dop853") => Method::Dop853,
         Some("dopri5") => Method::Dopri5,
         Some(other) => return Err(format!("METHOD: {other:?}, allowed dop853 or dopri5").into()),
+    };
+    let integration = match args.get(6).map(String::as_str) {
+        None | Some("full") => Integration::Full,
+        Some("active-set") => Integration::ActiveSet,
+        Some(other) => {
+            return Err(format!("INTEGRATION: {other:?}, allowed full or active-set").into());
+        }
     };
     let net = Network::new(
         Pathway::ascending(n)?,
@@ -71,15 +80,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut run = None;
     for _ in 0..repeats.max(1) {
         let start = Instant::now();
-        let mut solver = Solver::with_method(net.clone(), 0.0, &x0, tol, method)?;
-        let mut tracker = SwitchTracker::new(&x0);
-        let mut switches: Vec<Switch> = Vec::new();
-        while solver.t() < t_end {
-            solver.step_towards(t_end)?;
-            tracker.scan(&solver, &mut switches);
-        }
+        let outcome = match integration {
+            Integration::ActiveSet => {
+                let mut solver = ActiveSetSolver::new(net.clone(), 0.0, &x0, tol)?;
+                onsets_until(&mut solver, ActiveSetSolver::step_towards, &x0, t_end)?
+            }
+            _ => {
+                let mut solver = Solver::with_method(net.clone(), 0.0, &x0, tol, method)?;
+                onsets_until(&mut solver, Solver::step_towards, &x0, t_end)?
+            }
+        };
         best = best.min(start.elapsed().as_secs_f64());
-        run = Some((switches, solver.stats()));
+        run = Some(outcome);
     }
     let (switches, stats) = run.expect("at least one run");
     let wall = best;
@@ -93,4 +105,37 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         stats.rhs_calls
     );
     Ok(())
+}
+
+/// Step to `t_end`, locating every switch; the switches and the work done.
+fn onsets_until<T: wlc::Trajectory + HasStats>(
+    solver: &mut T,
+    step_towards: impl Fn(&mut T, f64) -> wlc::Result<f64>,
+    x0: &[f64],
+    t_end: f64,
+) -> wlc::Result<(Vec<Switch>, Stats)> {
+    let mut tracker = SwitchTracker::new(x0);
+    let mut switches: Vec<Switch> = Vec::new();
+    while solver.t() < t_end {
+        step_towards(solver, t_end)?;
+        tracker.scan(solver, &mut switches);
+    }
+    Ok((switches, solver.work()))
+}
+
+/// The work counters of either solver.
+trait HasStats {
+    fn work(&self) -> Stats;
+}
+
+impl HasStats for Solver<Network> {
+    fn work(&self) -> Stats {
+        self.stats()
+    }
+}
+
+impl HasStats for ActiveSetSolver {
+    fn work(&self) -> Stats {
+        self.stats()
+    }
 }
