@@ -100,7 +100,11 @@ pub fn run_observed(
     let thin = ((rate / cfg.run.sample_rate_hz).round() as usize).max(1);
     let source = match recorded {
         Some(h) => TeacherSource::recorded(h.trace.clone(), h.frame_rate_hz),
-        None => TeacherSource::network(teacher.network.clone(), &teacher.initial_state())?,
+        None => TeacherSource::network_with(
+            teacher.network.clone(),
+            &teacher.initial_state(),
+            cfg.integration,
+        )?,
     };
     let seed = cfg.learner.as_ref().map_or(0, |l| l.seed);
     let mut stage = cfg.backend.as_ref().map(|b| {
@@ -305,6 +309,11 @@ impl Outputs<'_> {
                     wlc::Method::default().name(),
                     wlc::Tolerances::default()
                 ),
+                integration: cfg
+                    .integration
+                    .resolve(cfg.epsilon, teacher.network.len())
+                    .name()
+                    .to_string(),
                 x_range: [rec.min_x, rec.max_x],
             },
             teacher: TeacherSummary {

@@ -59,6 +59,9 @@ pub struct NetworkSummary {
     pub time_unit: String,
     /// Integrator and tolerances used.
     pub integrator: String,
+    /// How the teacher network was integrated: "full" or "active-set" (`[network]
+    /// integration`, with "auto" resolved).
+    pub integration: String,
     /// Smallest and largest activity recorded: 0 < x ≤ 1 + ε.
     pub x_range: [f64; 2],
 }

@@ -136,6 +136,40 @@ fn paper_thirteen_neuron_pair_takes_five_iterations() {
     );
 }
 
+/// `[network] integration = "active-set"` on the paper's 13-neuron pair: the same edges found
+/// in every iteration as the full integrator, and the summary says which integration ran.
+#[test]
+fn the_active_set_teacher_teaches_the_same_edges() {
+    let dir = temp_dir("p13-active");
+    let text = std::fs::read_to_string("configs/paper-13-neurons.toml")
+        .unwrap()
+        .replace(
+            "epsilon = 1e-4",
+            "epsilon = 1e-4\nintegration = \"active-set\"",
+        );
+    let config = dir.join("p13-active.toml");
+    std::fs::write(&config, text).unwrap();
+    let runs: Vec<serde_json::Value> = [config.to_str().unwrap(), "configs/paper-13-neurons.toml"]
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            summary(&run_ok(
+                c,
+                &format!("p13-both-{k}"),
+                &["--quiet", "--periods", "7"],
+            ))
+        })
+        .collect();
+    assert_eq!(runs[0]["network"]["integration"], "active-set");
+    assert_eq!(runs[1]["network"]["integration"], "full");
+    assert_eq!(runs[0]["rewiring"]["iterations"], 5);
+    assert_eq!(
+        runs[0]["rewiring"]["edges_found"],
+        runs[1]["rewiring"]["edges_found"]
+    );
+    assert_eq!(runs[0]["learner"]["order"], runs[1]["learner"]["order"]);
+}
+
 #[test]
 fn same_config_gives_byte_identical_outputs() {
     let (a, b) = (temp_dir("same-a"), temp_dir("same-b"));

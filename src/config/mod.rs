@@ -39,9 +39,16 @@ struct RawBackendKind {
 
 /// What each generic key allows, for the messages of type errors.
 const HINTS: &[(&str, &str)] = &[
-    ("network", "[network] with epsilon, time_scale_s"),
+    (
+        "network",
+        "[network] with epsilon, time_scale_s, integration",
+    ),
     ("network.epsilon", "1e-12 ≤ ε < 0.5"),
     ("network.time_scale_s", "seconds per model time unit > 0"),
+    (
+        "network.integration",
+        "\"full\", \"active-set\" or \"auto\" (a string)",
+    ),
     (
         "teacher",
         "[teacher] with order and alpha or durations_s, or recording, or activity, or path",
@@ -194,6 +201,9 @@ pub struct Config {
     pub epsilon: f64,
     /// Seconds per model time unit, when given.
     pub time_scale_s: Option<f64>,
+    /// How a simulated teacher network is integrated (`[network] integration`, default
+    /// `"full"`).
+    pub integration: wlc::Integration,
     /// The teacher.
     pub teacher: TeacherInput,
     /// The learner, when the config has one.
@@ -284,7 +294,7 @@ impl Config {
     pub fn parse_with(path: &Path, text: &str, registry: &Registry) -> Result<Self> {
         let src = Source::new(path, text);
         let raw: RawConfig = toml::from_str(text).map_err(|e| src.syntax_with(&e, HINTS))?;
-        let (epsilon, time_scale_s) = sections::network(&src, raw.network.as_ref())?;
+        let (epsilon, time_scale_s, integration) = sections::network(&src, raw.network.as_ref())?;
         let sound = raw.teacher.get_ref().recording.as_ref();
         let path_csv = raw.teacher.get_ref().path.as_ref();
         let (recording, recording_key) = match (sound, path_csv) {
@@ -382,6 +392,7 @@ impl Config {
             source: text.to_string(),
             epsilon,
             time_scale_s,
+            integration,
             teacher,
             learner,
             run,

@@ -39,6 +39,7 @@ pub(super) struct RawLearner {
 pub(super) struct RawNetwork {
     epsilon: Option<Spanned<f64>>,
     time_scale_s: Option<Spanned<f64>>,
+    integration: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -60,10 +61,13 @@ pub(super) struct RawRun {
     sample_rate_hz: Option<Spanned<f64>>,
 }
 
-/// `[network]`: ε and the time scale.
-pub(super) fn network(src: &Source<'_>, raw: Option<&RawNetwork>) -> Result<(f64, Option<f64>)> {
+/// `[network]`: ε, the time scale and how the teacher network is integrated.
+pub(super) fn network(
+    src: &Source<'_>,
+    raw: Option<&RawNetwork>,
+) -> Result<(f64, Option<f64>, wlc::Integration)> {
     let Some(net) = raw else {
-        return Ok((DEFAULT_EPSILON, None));
+        return Ok((DEFAULT_EPSILON, None, wlc::Integration::Full));
     };
     let epsilon = src.scalar(
         "network.epsilon",
@@ -82,7 +86,15 @@ pub(super) fn network(src: &Source<'_>, raw: Option<&RawNetwork>) -> Result<(f64
             "a finite number of seconds per model time unit > 0",
         )?),
     };
-    Ok((epsilon, scale))
+    let integration = src.choice(
+        "network.integration",
+        &net.integration,
+        &wlc::Integration::NAMES,
+        "way to integrate the teacher network",
+        0..0,
+    )?;
+    let integration = wlc::Integration::parse(integration).unwrap_or_default();
+    Ok((epsilon, scale, integration))
 }
 
 /// A motif order: a permutation of 1..=n that is one cycle.

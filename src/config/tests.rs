@@ -56,3 +56,25 @@ fn defaults_apply() {
     assert_eq!(cfg.epsilon, DEFAULT_EPSILON);
     assert_eq!(cfg.run.periods, DEFAULT_PERIODS);
 }
+
+#[test]
+fn the_integration_is_chosen_by_name() {
+    let text = |v: &str| {
+        format!(
+            "[network]\nintegration = {v}\n[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5, 0.5]\n"
+        )
+    };
+    let parse = |v: &str| {
+        Config::parse(Path::new("c.toml"), &text(v))
+            .unwrap()
+            .integration
+    };
+    assert_eq!(parse("\"active-set\""), wlc::Integration::ActiveSet);
+    assert_eq!(parse("\"auto\""), wlc::Integration::Auto);
+    assert_eq!(parse("\"full\""), wlc::Integration::Full);
+    assert_eq!(
+        err(&text("\"fast\"")),
+        "c.toml:2:15: network.integration: \"fast\" is not a way to integrate the teacher network: allowed \"full\", \"active-set\", \"auto\""
+    );
+    assert!(err(&text("3")).contains("network.integration"));
+}

@@ -161,11 +161,8 @@ impl LogSystem for Reduced {
             y: [u[m], u[m + 1], u[m + 2]],
             epsilon: e,
         };
-        let mut sum = 0.0;
-        for k in 0..m {
-            x[k] = u[k].exp();
-            sum += x[k];
-        }
+        // x = eᵘ and du = ε e⁻ᵘ from one range reduction, as the full right-hand side does.
+        let mut sum = crate::fastexp::exp_pair_and_sum::<false>(&u[..m], &mut x[..m], du, e);
         let [q0, q1, q2] = self.quiescent;
         let [y0, y1, y2] = law.y;
         sum += e * (q0 * y0 + e * (q1 * y1 + e * q2 * y2));
@@ -175,7 +172,7 @@ impl LogSystem for Reduced {
                 Upstream::Slot(s) => x[s],
                 Upstream::Law { a, b } => law.x(a, b),
             };
-            du[k] = g + x[k] + self.weight[k] * x_pred + e * (-u[k]).exp();
+            du[k] += g + x[k] + self.weight[k] * x_pred;
         }
         du[m] = g * y0 + 1.0;
         du[m + 1] = g * y1 + y0 * y0;
@@ -216,6 +213,9 @@ pub struct ActiveSetSolver {
     rebuilds: usize,
     // Scratch membership marks, all false between calls.
     wanted: Vec<bool>,
+    // Scratch lists of `update_members`, kept to spare an allocation per step.
+    window_scratch: Vec<usize>,
+    keep_scratch: Vec<usize>,
 }
 
 impl ActiveSetSolver {
@@ -256,6 +256,8 @@ impl ActiveSetSolver {
             release: release_threshold(epsilon, tol.atol),
             rebuilds: 0,
             wanted: vec![false; n],
+            window_scratch: Vec::new(),
+            keep_scratch: Vec::new(),
         };
         solver.wire();
         Ok(solver)
@@ -432,7 +434,10 @@ impl ActiveSetSolver {
             return;
         }
         let pathway = self.network.pathway();
-        let mut window = Vec::with_capacity(self.window + 1);
+        let mut window = std::mem::take(&mut self.window_scratch);
+        let mut keep = std::mem::take(&mut self.keep_scratch);
+        window.clear();
+        keep.clear();
         let mut i = self.members[leader_slot];
         for _ in 0..=self.window {
             window.push(i);
@@ -448,7 +453,6 @@ impl ActiveSetSolver {
             QUIESCENT => false,
             s => (u[s] - law.x(self.a[i], self.b[i]).ln()).abs() >= self.release,
         };
-        let mut keep = Vec::new();
         for &i in &self.members {
             if self.wanted[i] {
                 continue;
@@ -474,9 +478,11 @@ impl ActiveSetSolver {
                 self.wanted[i] = false;
             }
         }
-        for i in window.into_iter().chain(keep) {
+        for &i in window.iter().chain(&keep) {
             self.wanted[i] = false;
         }
+        self.window_scratch = window;
+        self.keep_scratch = keep;
     }
 
     /// Move to the members in `wanted`: `joiners` (quiescent now, wanted) start on the law,
@@ -638,6 +644,54 @@ mod tests {
         let (r1, r2) = (residual(1e-2).abs(), residual(1e-3).abs());
         let order = (r1 / r2).log10();
         assert!((order - 3.0).abs() < 0.05, "residual order {order}");
+    }
+
+    fn teacher(n: usize) -> Network {
+        let alpha: Vec<f64> = (0..n).map(|j| 0.3 + 0.4 * j as f64 / n as f64).collect();
+        Network::new(
+            Pathway::random_cycle(n, 5).unwrap(),
+            Couplings::teacher(alpha).unwrap(),
+            1e-4,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn bad_starts_and_tolerances_are_refused() {
+        let net = teacher(20);
+        let tol = Tolerances::default();
+        assert!(ActiveSetSolver::new(net.clone(), 0.0, &[0.5; 19], tol).is_err());
+        let mut x0 = vec![1e-4; 20];
+        x0[3] = f64::NAN;
+        assert!(ActiveSetSolver::new(net.clone(), 0.0, &x0, tol).is_err());
+        let bad = Tolerances { atol: 2.0, ..tol };
+        assert!(ActiveSetSolver::new(net, 0.0, &[0.5; 20], bad).is_err());
+    }
+
+    /// From a state with no neuron on (all at 0.01, the law's Y0 far from its rest), everyone
+    /// stays active until a leader emerges; the trajectory is the full integrator's.
+    #[test]
+    fn without_a_leader_everyone_is_active_and_the_result_is_the_same() {
+        let n = 30;
+        let net = teacher(n);
+        let mut x0 = vec![0.01; n];
+        x0[7] = 0.011;
+        let tol = Tolerances::default();
+        let mut fast = ActiveSetSolver::new(net.clone(), 0.0, &x0, tol).unwrap();
+        let mut full = Solver::new(net, 0.0, &x0, tol).unwrap();
+        fast.step().unwrap();
+        fast.step().unwrap();
+        assert_eq!(fast.members().len(), n, "no leader yet: everyone active");
+        let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+        for k in 1..=400 {
+            let t = k as f64;
+            fast.sample(t, &mut a).unwrap();
+            full.sample(t, &mut b).unwrap();
+            for (p, q) in a.iter().zip(&b) {
+                assert!(((p - q) / q).abs() < 1e-6, "t = {t}: {p} vs {q}");
+            }
+        }
+        assert!(fast.members().len() < n / 2, "{} members", fast.members().len());
     }
 
     #[test]
