@@ -223,10 +223,15 @@ pub struct NoiseFloor {
 impl NoiseFloor {
     /// Feed one observation.
     pub fn observe(&mut self, x: &[f64]) {
-        if self.history.len() == 4 {
-            self.history.remove(0);
-        }
-        self.history.push(x.to_vec());
+        // The oldest sample's buffer takes the newest: no allocation per sample.
+        let mut newest = if self.history.len() == 4 {
+            self.history.remove(0)
+        } else {
+            Vec::with_capacity(x.len())
+        };
+        newest.clear();
+        newest.extend_from_slice(x);
+        self.history.push(newest);
         if self.history.len() == 4 {
             let i = self.next % x.len();
             self.next += 1;

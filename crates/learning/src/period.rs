@@ -71,10 +71,14 @@ impl OnsetDetector {
 
     /// Feed a sample; returns the onset confirmed by it, if any.
     pub fn observe(&mut self, t: f64, x: &[f64]) -> Option<Onset> {
-        if self.history.len() == HISTORY {
-            self.history.pop_front();
-        }
-        self.history.push_back((t, x.to_vec()));
+        // The oldest sample's buffer takes the newest: no allocation per sample.
+        let mut newest = match self.history.len() {
+            HISTORY => self.history.pop_front().map_or_else(Vec::new, |(_, v)| v),
+            _ => Vec::with_capacity(x.len()),
+        };
+        newest.clear();
+        newest.extend_from_slice(x);
+        self.history.push_back((t, newest));
         let best = wlc::argmax(x);
         let Some(w) = self.winner else {
             self.winner = Some(best);
