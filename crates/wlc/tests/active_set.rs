@@ -52,7 +52,7 @@ fn durations_match_the_full_integrator() {
 }
 
 /// The trajectory itself, sampled every 0.25 time units over five periods of a 120-neuron
-/// teacher: every x_i within 1e-6 relative of the full integrator's (quiescent neurons near ε
+/// teacher: every x_i within 2e-7 relative of the full integrator's (measured 4.1e-8; quiescent neurons near ε
 /// included), positive and below 1 + ε.
 #[test]
 fn samples_match_the_full_integrator() {
@@ -82,7 +82,7 @@ fn samples_match_the_full_integrator() {
         }
         k += 1;
     }
-    assert!(worst < 1e-6, "worst relative gap {worst:e}");
+    assert!(worst < 2e-7, "worst relative gap {worst:e}");
     // The work: derivative evaluations times the neurons they cover.
     let full_work = full.stats().rhs_calls * n;
     let fast_work = fast.stats().rhs_calls * 12;

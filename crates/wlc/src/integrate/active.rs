@@ -29,8 +29,8 @@
 //!   next by O(ε), …, the k-th by O(ε^{k−2}); `K = 2 + ⌈ln(atol/10) / ln ε⌉` (at least 3)
 //!   keeps the first neuron left to the law within a tenth of `atol`;
 //! - every neuron that has not yet come back to the law: a neuron that switched off leaves
-//!   the active set when `|ln y_i − ln law_i|` is below `atol / ε` (at most 1e-6) and its
-//!   predecessor follows the law too (why that bound: `release_threshold`).
+//!   the active set when `|ln y_i − ln law_i|` is below `atol / ε`, at most 1e-8 and at least
+//!   `100 ε³`, and its predecessor follows the law too (why that bound: `release_threshold`).
 //!
 //! Membership changes only between steps: the reduced system is rebuilt (its controller state
 //! kept) and a neuron that joins starts from the law's value. Any error it brings decays at
@@ -605,12 +605,18 @@ fn law_constants(network: &Network) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// How far (in `ln x`) a member outside the window may be from the law when it leaves the
-/// active set: what it carries into the law is felt by others only through Σx and its
-/// successor's coupling, both scaled by ε, and decays at rate ≈ 1 before it rises again; so
-/// `atol / ε` (at most 1e-6) costs the others no more than `atol`. It must also exceed the
-/// law's own truncation (~`50 ε³`, 5e-11 at ε = 1e-4), or nobody would ever leave.
+/// active set. What it carries into the law is felt by others only through Σx and its
+/// successor's coupling, both scaled by ε, and decays at rate ≈ 1 before it rises again, so
+/// `atol / ε` would cost the others no more than `atol`; but the learner observes the
+/// quiescent neurons themselves, so the bound is capped at 1e-8 (a released neuron's sample is
+/// then within 1e-8 of the full integrator's). It must exceed the law's own truncation
+/// (~`50 ε³`), or nobody would ever leave: hence the floor `100 ε³`.
 fn release_threshold(epsilon: f64, atol: f64) -> f64 {
-    (atol / epsilon).min(1e-6).max(atol).max(1e-14)
+    (atol / epsilon)
+        .min(1e-8)
+        .max(100.0 * epsilon.powi(3))
+        .max(atol)
+        .max(1e-14)
 }
 
 /// `K` of the module docs.
@@ -691,7 +697,11 @@ mod tests {
                 assert!(((p - q) / q).abs() < 1e-6, "t = {t}: {p} vs {q}");
             }
         }
-        assert!(fast.members().len() < n / 2, "{} members", fast.members().len());
+        assert!(
+            fast.members().len() < n / 2,
+            "{} members",
+            fast.members().len()
+        );
     }
 
     #[test]
