@@ -47,8 +47,11 @@ pub struct EdgeRegression {
     p_total: Vec<f64>,
     last_g: Vec<f64>,
     last_f: Vec<f64>,
-    // Per edge: Σw g, Σw F, Σw g², Σw F², Σw gF (g shifted).
-    sums: Vec<[f64; 5]>,
+    // The step's new f per edge (scratch of `add`).
+    next_f: Vec<f64>,
+    // Σw g, Σw F, Σw g², Σw F², Σw gF (g shifted), each a vector over the edges (so that the
+    // accumulation loop vectorises).
+    sums: [Vec<f64>; 5],
 }
 
 impl EdgeRegression {
@@ -60,7 +63,8 @@ impl EdgeRegression {
             p_total: vec![0.0; n],
             last_g: vec![0.0; n],
             last_f: vec![0.0; n],
-            sums: vec![[0.0; 5]; n],
+            next_f: vec![0.0; n],
+            sums: std::array::from_fn(|_| vec![0.0; n]),
         }
     }
 
@@ -71,7 +75,9 @@ impl EdgeRegression {
         self.p_total.iter_mut().for_each(|p| *p = 0.0);
         self.last_g.iter_mut().for_each(|g| *g = 0.0);
         self.last_f.iter_mut().for_each(|f| *f = 0.0);
-        self.sums.iter_mut().for_each(|s| *s = [0.0; 5]);
+        for s in &mut self.sums {
+            s.iter_mut().for_each(|v| *v = 0.0);
+        }
     }
 
     /// Length of the interval so far (model units).
@@ -87,27 +93,77 @@ impl EdgeRegression {
         }
         self.weight += h;
         let w = 0.5 * h;
-        for j in 0..self.sums.len() {
+        let n = self.shift.len();
+        let (delta_p, gamma) = (&delta_p[..n], &gamma[..n]);
+        // f = 1 − e^{−P}. A quiescent edge's step adds a tiny δ = ∫p: then
+        // f' = f + (1 − f)(1 − e^{−δ}) with the cubic Taylor polynomial of 1 − e^{−δ} (exact to
+        // rounding for δ < 1e-4) instead of a call to expm1; every other step (each edge has
+        // one per period, when its neurons hand over) recomputes f from P, in a second pass so
+        // that the first stays branch-free and vectorises.
+        if n < crate::vector::MIN_EDGES {
+            self.add_one_pass(w, gamma, delta_p);
+            return;
+        }
+        let next_f = &mut self.next_f[..n];
+        let (p_total, last_f, last_g) = (
+            &mut self.p_total[..n],
+            &mut self.last_f[..n],
+            &mut self.last_g[..n],
+        );
+        crate::vector::widest(|| {
+            for j in 0..n {
+                p_total[j] += delta_p[j];
+                let (d, fa) = (delta_p[j], last_f[j]);
+                next_f[j] = fa + (1.0 - fa) * (d * (1.0 - d * (0.5 - d / 6.0)));
+            }
+        });
+        for j in 0..n {
+            if !(delta_p[j].abs() < crate::timing::SMALL_STEP) {
+                next_f[j] = -(-p_total[j]).exp_m1();
+            }
+        }
+        let shift = &self.shift[..n];
+        let [s0, s1, s2, s3, s4] = &mut self.sums;
+        let (s0, s1, s2, s3, s4) = (
+            &mut s0[..n],
+            &mut s1[..n],
+            &mut s2[..n],
+            &mut s3[..n],
+            &mut s4[..n],
+        );
+        crate::vector::widest(|| {
+            for j in 0..n {
+                let g = gamma[j] - shift[j];
+                let f = next_f[j];
+                let (ga, fa) = (last_g[j], last_f[j]);
+                s0[j] += w * (ga + g);
+                s1[j] += w * (fa + f);
+                s2[j] += w * (ga * ga + g * g);
+                s3[j] += w * (fa * fa + f * f);
+                s4[j] += w * (ga * fa + g * f);
+                last_g[j] = g;
+                last_f[j] = f;
+            }
+        });
+    }
+
+    /// [`EdgeRegression::add`] for few edges: one pass with the branch (the same numbers).
+    fn add_one_pass(&mut self, w: f64, gamma: &[f64], delta_p: &[f64]) {
+        for j in 0..self.shift.len() {
             self.p_total[j] += delta_p[j];
-            let g = gamma[j] - self.shift[j];
-            // f = 1 − e^{−P}. A quiescent edge's step adds a tiny δ = ∫p: then
-            // f' = f + (1 − f)(1 − e^{−δ}) with the cubic Taylor polynomial of 1 − e^{−δ} (exact
-            // to rounding for δ < 1e-4) instead of a call to expm1; every other step (each edge
-            // has one per period, when its neurons hand over) recomputes f from P.
-            let d = delta_p[j];
-            let f = if d.abs() < 1e-4 {
-                let fa = self.last_f[j];
+            let (d, fa) = (delta_p[j], self.last_f[j]);
+            let f = if d.abs() < crate::timing::SMALL_STEP {
                 fa + (1.0 - fa) * (d * (1.0 - d * (0.5 - d / 6.0)))
             } else {
                 -(-self.p_total[j]).exp_m1()
             };
-            let (ga, fa) = (self.last_g[j], self.last_f[j]);
-            let s = &mut self.sums[j];
-            s[0] += w * (ga + g);
-            s[1] += w * (fa + f);
-            s[2] += w * (ga * ga + g * g);
-            s[3] += w * (fa * fa + f * f);
-            s[4] += w * (ga * fa + g * f);
+            let g = gamma[j] - self.shift[j];
+            let ga = self.last_g[j];
+            self.sums[0][j] += w * (ga + g);
+            self.sums[1][j] += w * (fa + f);
+            self.sums[2][j] += w * (ga * ga + g * g);
+            self.sums[3][j] += w * (fa * fa + f * f);
+            self.sums[4][j] += w * (ga * fa + g * f);
             self.last_g[j] = g;
             self.last_f[j] = f;
         }
@@ -116,10 +172,9 @@ impl EdgeRegression {
     /// The fits of every edge over the interval so far.
     pub fn finish(&self) -> Vec<EdgeFit> {
         let w = self.weight.max(f64::MIN_POSITIVE);
-        self.sums
-            .iter()
-            .enumerate()
-            .map(|(j, s)| {
+        (0..self.shift.len())
+            .map(|j| {
+                let s: [f64; 5] = std::array::from_fn(|k| self.sums[k][j]);
                 let (mg, mf) = (s[0] / w, s[1] / w);
                 let var_g = (s[2] / w - mg * mg).max(0.0);
                 let var_f = (s[3] / w - mf * mf).max(0.0);
@@ -256,5 +311,51 @@ impl NoiseFloor {
     /// Forget the collected differences (keeps the last samples).
     pub fn clear(&mut self) {
         self.values.clear();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The two-pass accumulation over many edges gives, bit for bit, the one-pass fits, with
+    /// small and large steps mixed.
+    #[test]
+    fn many_edges_accumulate_exactly_as_one_pass() {
+        let n = 40;
+        let (mut two, mut one) = (EdgeRegression::new(n), EdgeRegression::new(n));
+        let gamma0: Vec<f64> = (0..n).map(|j| 0.3 + 0.01 * j as f64).collect();
+        two.start(&gamma0);
+        one.start(&gamma0);
+        let mut large = false;
+        for k in 0..300 {
+            let gamma: Vec<f64> = (0..n)
+                .map(|j| gamma0[j] + 1e-3 * ((j * k) % 7) as f64)
+                .collect();
+            let dp: Vec<f64> = (0..n)
+                .map(|j| {
+                    if (j + k) % 17 == 0 {
+                        0.02
+                    } else {
+                        1e-9 * (j + 1) as f64
+                    }
+                })
+                .collect();
+            large |= dp.iter().any(|d| d.abs() >= crate::timing::SMALL_STEP);
+            two.add(0.1, &gamma, &dp);
+            one.weight += 0.1;
+            one.add_one_pass(0.05, &gamma, &dp);
+        }
+        assert!(large);
+        for (a, b) in two.finish().iter().zip(one.finish()) {
+            for (x, y) in [
+                (a.residual, b.residual),
+                (a.intercept, b.intercept),
+                (a.slope, b.slope),
+                (a.mean_p, b.mean_p),
+            ] {
+                assert_eq!(x.to_bits(), y.to_bits());
+            }
+        }
     }
 }

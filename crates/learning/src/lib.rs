@@ -23,6 +23,8 @@ pub mod period;
 pub mod rewiring;
 pub mod timing;
 
+mod vector;
+
 pub use criterion::{EdgeCriterion, EdgeFit, EdgeRegression, NoiseFloor};
 pub use learner::{IterationReport, Learner, LearnerConfig, Phase};
 pub use period::{Onset, OnsetDetector};

@@ -30,6 +30,30 @@ pub fn drive_terms(sigma: &[usize], x: &[f64], epsilon: f64, out: &mut [f64]) {
     }
 }
 
+/// `x_σ(j)`, `p_j` and `G_σ(j)` of every edge in one pass (the same numbers as [`p_terms`]
+/// and [`drive_terms`]).
+fn edge_terms(
+    sigma: &[usize],
+    x: &[f64],
+    epsilon: f64,
+    successor_x: &mut [f64],
+    p: &mut [f64],
+    g: &mut [f64],
+) {
+    let sum: f64 = x.iter().sum();
+    for (s, &i) in successor_x.iter_mut().zip(sigma) {
+        *s = x[i];
+    }
+    let n = p.len();
+    let (xs, x) = (&successor_x[..n], &x[..n]);
+    crate::vector::widest(|| {
+        for j in 0..n {
+            p[j] = xs[j] * x[j];
+            g[j] = xs[j] * (1.0 - 2.0 * sum + xs[j] + 2.0 * x[j]) + epsilon;
+        }
+    });
+}
+
 /// `(1 − e^{−z}) / z`, accurate for small z.
 pub fn phi(z: f64) -> f64 {
     if z.abs() < 1e-8 {
@@ -38,6 +62,15 @@ pub fn phi(z: f64) -> f64 {
         -(-z).exp_m1() / z
     }
 }
+
+/// Below this |∫p| a step's e^{−z} and φ(z) come from their Taylor polynomials
+/// ([`decay_and_phi`]).
+///
+/// ```
+/// let (d, _) = learning::timing::decay_and_phi(learning::timing::SMALL_STEP * 0.5);
+/// assert_eq!(d, 1.0 - 5e-5 * (1.0 - 5e-5 * (0.5 - 5e-5 / 6.0)));
+/// ```
+pub const SMALL_STEP: f64 = 1e-4;
 
 /// `(e^{−z}, φ(z))` of one step. Most edges are quiescent (both neurons near ε, so
 /// z = ∫p ~ h ε²): for |z| < 1e-4 their Taylor polynomials to z³ are exact to the last bit
@@ -51,7 +84,7 @@ pub fn phi(z: f64) -> f64 {
 /// ```
 #[inline]
 pub fn decay_and_phi(z: f64) -> (f64, f64) {
-    if z.abs() < 1e-4 {
+    if z.abs() < SMALL_STEP {
         let decay = 1.0 - z * (1.0 - z * (0.5 - z / 6.0));
         let weight = 1.0 - z * (0.5 - z * (1.0 / 6.0 - z / 24.0));
         (decay, weight)
@@ -76,9 +109,14 @@ pub struct TimingRule {
     gamma: Vec<f64>,
     epsilon: f64,
     last: Option<(f64, Vec<f64>)>,
+    // Per edge, at the step's start [0] and end [1]: p_j, G_σ(j) and x_σ(j) (gathered once, so
+    // that the update loop reads contiguous memory and vectorises).
     p: [Vec<f64>; 2],
     g: [Vec<f64>; 2],
-    // The σ under which p[1] and g[1] (the last sample's terms) were computed; empty before.
+    successor_x: [Vec<f64>; 2],
+    // The step's drive ∫G − Δx per edge, kept for the edges whose step is not small.
+    drive: Vec<f64>,
+    // The σ under which the step-end terms were computed; empty before.
     cached_sigma: Vec<usize>,
 }
 
@@ -93,6 +131,8 @@ impl TimingRule {
             last: None,
             p: z(),
             g: z(),
+            successor_x: z(),
+            drive: vec![0.0; n],
             cached_sigma: Vec::new(),
         }
     }
@@ -110,6 +150,11 @@ impl TimingRule {
     /// Feed the observation `x` at time `t` (model units) under the learner's current wiring
     /// `sigma` (0-based successors). Writes `ΔP_j = ∫p_j` over the step (zeros on the first
     /// call) into `delta_p`.
+    ///
+    /// Every edge is first updated with the small-step polynomials of [`decay_and_phi`] in one
+    /// branch-free loop; the few edges whose step is not small (|ΔP| ≥ 1e-4: their neurons are
+    /// handing over) are then redone with the transcendental branch. The numbers are those of
+    /// [`decay_and_phi`] edge by edge.
     pub fn observe_into(&mut self, sigma: &[usize], t: f64, x: &[f64], delta_p: &mut [f64]) {
         let Some((t_last, x_last)) = &mut self.last else {
             delta_p.iter_mut().for_each(|d| *d = 0.0);
@@ -121,24 +166,53 @@ impl TimingRule {
         // start unless σ changed since (a rewiring between two samples).
         let [pa, pb] = &mut self.p;
         let [ga, gb] = &mut self.g;
+        let [xa, xb] = &mut self.successor_x;
         if self.cached_sigma.as_slice() == sigma {
             std::mem::swap(pa, pb);
             std::mem::swap(ga, gb);
+            std::mem::swap(xa, xb);
         } else {
-            p_terms(sigma, x_last, pa);
-            drive_terms(sigma, x_last, self.epsilon, ga);
+            edge_terms(sigma, x_last, self.epsilon, xa, pa, ga);
             self.cached_sigma.clear();
             self.cached_sigma.extend_from_slice(sigma);
         }
-        p_terms(sigma, x, pb);
-        drive_terms(sigma, x, self.epsilon, gb);
-        for j in 0..self.gamma.len() {
-            let i = sigma[j];
-            let dp = 0.5 * h * (pa[j] + pb[j]);
-            let da = 0.5 * h * (ga[j] + gb[j]) - (x[i] - x_last[i]);
-            let (decay, weight) = decay_and_phi(dp);
-            self.gamma[j] = self.gamma[j] * decay + da * weight;
-            delta_p[j] = dp;
+        edge_terms(sigma, x, self.epsilon, xb, pb, gb);
+        let n = self.gamma.len();
+        let (pa, pb, ga, gb, xa, xb) = (&pa[..n], &pb[..n], &ga[..n], &gb[..n], &xa[..n], &xb[..n]);
+        let (drive, delta_p) = (&mut self.drive[..n], &mut delta_p[..n]);
+        let gamma = &mut self.gamma[..n];
+        if n < crate::vector::MIN_EDGES {
+            // Short loops: one pass with the branch is cheaper than two passes.
+            for j in 0..n {
+                let dp = 0.5 * h * (pa[j] + pb[j]);
+                let da = 0.5 * h * (ga[j] + gb[j]) - (xb[j] - xa[j]);
+                let (decay, weight) = decay_and_phi(dp);
+                gamma[j] = gamma[j] * decay + da * weight;
+                delta_p[j] = dp;
+            }
+            *t_last = t;
+            x_last.copy_from_slice(x);
+            return;
+        }
+        crate::vector::widest(|| {
+            for j in 0..n {
+                let dp = 0.5 * h * (pa[j] + pb[j]);
+                let da = 0.5 * h * (ga[j] + gb[j]) - (xb[j] - xa[j]);
+                let decay = 1.0 - dp * (1.0 - dp * (0.5 - dp / 6.0));
+                let weight = 1.0 - dp * (0.5 - dp * (1.0 / 6.0 - dp / 24.0));
+                let small = dp.abs() < SMALL_STEP;
+                let updated = gamma[j] * decay + da * weight;
+                gamma[j] = if small { updated } else { gamma[j] };
+                delta_p[j] = dp;
+                drive[j] = da;
+            }
+        });
+        for j in 0..n {
+            let dp = delta_p[j];
+            if !(dp.abs() < SMALL_STEP) {
+                let (decay, weight) = decay_and_phi(dp);
+                self.gamma[j] = self.gamma[j] * decay + drive[j] * weight;
+            }
         }
         *t_last = t;
         x_last.copy_from_slice(x);
@@ -166,5 +240,57 @@ mod tests {
             assert!((w - phi(z)).abs() <= 2.0 * f64::EPSILON, "φ at {z}");
         }
         assert_eq!(decay_and_phi(0.5), ((-0.5f64).exp(), phi(0.5)));
+    }
+
+    /// The two-pass update of many edges gives, bit for bit, what the plain per-edge formula
+    /// gives, with small and large steps mixed (some edges hand over, most do not).
+    #[test]
+    fn many_edges_update_exactly_as_one_at_a_time() {
+        let n = 40;
+        // A cycle whose edge (j, j + 1) joins the two neurons that are on together.
+        let sigma: Vec<usize> = (0..n).map(|j| (j + 1) % n).collect();
+        let epsilon = 1e-4;
+        let mut saw_large = false;
+        let mut rule = TimingRule::new(vec![0.5; n], epsilon);
+        let mut gamma = vec![0.5; n];
+        let mut dp = vec![0.0; n];
+        let sample = |k: usize| -> Vec<f64> {
+            (0..n)
+                .map(|i| {
+                    if (i + k / 7) % n < 2 {
+                        0.4 + 0.01 * k as f64 % 0.5
+                    } else {
+                        1e-4 * (1.0 + (i * k % 5) as f64 * 0.1)
+                    }
+                })
+                .collect()
+        };
+        let mut last = sample(0);
+        rule.observe_into(&sigma, 0.0, &last, &mut dp);
+        for k in 1..200 {
+            let (t0, t1) = ((k - 1) as f64 * 0.1, k as f64 * 0.1);
+            let x = sample(k);
+            rule.observe_into(&sigma, t1, &x, &mut dp);
+            let (mut pa, mut pb, mut ga, mut gb) =
+                (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            p_terms(&sigma, &last, &mut pa);
+            p_terms(&sigma, &x, &mut pb);
+            drive_terms(&sigma, &last, epsilon, &mut ga);
+            drive_terms(&sigma, &x, epsilon, &mut gb);
+            for j in 0..n {
+                let i = sigma[j];
+                let step = 0.5 * (t1 - t0) * (pa[j] + pb[j]);
+                let da = 0.5 * (t1 - t0) * (ga[j] + gb[j]) - (x[i] - last[i]);
+                let (decay, weight) = decay_and_phi(step);
+                gamma[j] = gamma[j] * decay + da * weight;
+                assert_eq!(dp[j].to_bits(), step.to_bits());
+                saw_large |= step.abs() >= SMALL_STEP;
+            }
+            last = x;
+        }
+        for (a, b) in rule.gamma().iter().zip(&gamma) {
+            assert_eq!(a.to_bits(), b.to_bits());
+        }
+        assert!(saw_large, "no large step exercised");
     }
 }
