@@ -114,7 +114,7 @@ impl EdgeRegression {
             for j in 0..n {
                 p_total[j] += delta_p[j];
                 let (d, fa) = (delta_p[j], last_f[j]);
-                next_f[j] = fa + (1.0 - fa) * (d * (1.0 - d * (0.5 - d / 6.0)));
+                next_f[j] = fa + (1.0 - fa) * crate::timing::small_one_minus_decay(d);
             }
         });
         for j in 0..n {
@@ -153,7 +153,7 @@ impl EdgeRegression {
             self.p_total[j] += delta_p[j];
             let (d, fa) = (delta_p[j], self.last_f[j]);
             let f = if d.abs() < crate::timing::SMALL_STEP {
-                fa + (1.0 - fa) * (d * (1.0 - d * (0.5 - d / 6.0)))
+                fa + (1.0 - fa) * crate::timing::small_one_minus_decay(d)
             } else {
                 -(-self.p_total[j]).exp_m1()
             };

@@ -17,7 +17,7 @@
 /// The quadratic term `p_j = x_{σ(j)} x_j` of paper eq. 12 for every learner edge.
 pub fn p_terms(sigma: &[usize], x: &[f64], out: &mut [f64]) {
     for (j, o) in out.iter_mut().enumerate() {
-        *o = x[sigma[j]] * x[j];
+        *o = p_term(x[sigma[j]], x[j]);
     }
 }
 
@@ -25,9 +25,20 @@ pub fn p_terms(sigma: &[usize], x: &[f64], out: &mut [f64]) {
 pub fn drive_terms(sigma: &[usize], x: &[f64], epsilon: f64, out: &mut [f64]) {
     let sum: f64 = x.iter().sum();
     for (j, o) in out.iter_mut().enumerate() {
-        let i = sigma[j];
-        *o = x[i] * (1.0 - 2.0 * sum + x[i] + 2.0 * x[j]) + epsilon;
+        *o = drive_term(x[sigma[j]], x[j], sum, epsilon);
     }
+}
+
+/// `p_j` from `x_σ(j)` and `x_j`.
+#[inline(always)]
+fn p_term(successor_x: f64, x: f64) -> f64 {
+    successor_x * x
+}
+
+/// `G_σ(j)` from `x_σ(j)`, `x_j` and `Σx`.
+#[inline(always)]
+fn drive_term(successor_x: f64, x: f64, sum: f64, epsilon: f64) -> f64 {
+    successor_x * (1.0 - 2.0 * sum + successor_x + 2.0 * x) + epsilon
 }
 
 /// `x_σ(j)`, `p_j` and `G_σ(j)` of every edge in one pass (the same numbers as [`p_terms`]
@@ -48,8 +59,8 @@ fn edge_terms(
     let (xs, x) = (&successor_x[..n], &x[..n]);
     crate::vector::widest(|| {
         for j in 0..n {
-            p[j] = xs[j] * x[j];
-            g[j] = xs[j] * (1.0 - 2.0 * sum + xs[j] + 2.0 * x[j]) + epsilon;
+            p[j] = p_term(xs[j], x[j]);
+            g[j] = drive_term(xs[j], x[j], sum, epsilon);
         }
     });
 }
@@ -85,12 +96,25 @@ pub const SMALL_STEP: f64 = 1e-4;
 #[inline]
 pub fn decay_and_phi(z: f64) -> (f64, f64) {
     if z.abs() < SMALL_STEP {
-        let decay = 1.0 - z * (1.0 - z * (0.5 - z / 6.0));
-        let weight = 1.0 - z * (0.5 - z * (1.0 / 6.0 - z / 24.0));
-        (decay, weight)
+        small_decay_and_phi(z)
     } else {
         ((-z).exp(), phi(z))
     }
+}
+
+/// The Taylor branch of [`decay_and_phi`]: e^{−z} and φ(z) to z³.
+#[inline(always)]
+fn small_decay_and_phi(z: f64) -> (f64, f64) {
+    let decay = 1.0 - small_one_minus_decay(z);
+    let weight = 1.0 - z * (0.5 - z * (1.0 / 6.0 - z / 24.0));
+    (decay, weight)
+}
+
+/// `1 − e^{−z}` to z³, exact to rounding for |z| < [`SMALL_STEP`] (the edge regression's
+/// small-step update of f = 1 − e^{−P}).
+#[inline(always)]
+pub(crate) fn small_one_minus_decay(z: f64) -> f64 {
+    z * (1.0 - z * (0.5 - z / 6.0))
 }
 
 /// The state of the timing rule: γ and the per-edge sample values of the last observation.
@@ -198,8 +222,7 @@ impl TimingRule {
             for j in 0..n {
                 let dp = 0.5 * h * (pa[j] + pb[j]);
                 let da = 0.5 * h * (ga[j] + gb[j]) - (xb[j] - xa[j]);
-                let decay = 1.0 - dp * (1.0 - dp * (0.5 - dp / 6.0));
-                let weight = 1.0 - dp * (0.5 - dp * (1.0 / 6.0 - dp / 24.0));
+                let (decay, weight) = small_decay_and_phi(dp);
                 let small = dp.abs() < SMALL_STEP;
                 let updated = gamma[j] * decay + da * weight;
                 gamma[j] = if small { updated } else { gamma[j] };

@@ -77,10 +77,7 @@ impl NetworkSolver {
 
     /// Current time.
     pub fn t(&self) -> f64 {
-        match self {
-            Self::Full(s) => s.t(),
-            Self::ActiveSet(s) => s.t(),
-        }
+        self.trajectory().t()
     }
 
     /// One accepted step.
@@ -131,38 +128,33 @@ impl NetworkSolver {
     }
 }
 
+impl NetworkSolver {
+    /// The solver inside, as the switch detector reads it.
+    fn trajectory(&self) -> &dyn Trajectory {
+        match self {
+            Self::Full(s) => &**s,
+            Self::ActiveSet(s) => &**s,
+        }
+    }
+}
+
 impl Trajectory for NetworkSolver {
     fn t(&self) -> f64 {
-        NetworkSolver::t(self)
+        self.trajectory().t()
     }
     fn t_prev(&self) -> f64 {
-        match self {
-            Self::Full(s) => s.t_prev(),
-            Self::ActiveSet(s) => s.t_prev(),
-        }
+        self.trajectory().t_prev()
     }
     fn contenders(&self) -> usize {
-        match self {
-            Self::Full(s) => Trajectory::contenders(&**s),
-            Self::ActiveSet(s) => Trajectory::contenders(&**s),
-        }
+        self.trajectory().contenders()
     }
     fn contender(&self, k: usize) -> usize {
-        match self {
-            Self::Full(s) => Trajectory::contender(&**s, k),
-            Self::ActiveSet(s) => Trajectory::contender(&**s, k),
-        }
+        self.trajectory().contender(k)
     }
     fn u_end(&self, i: usize) -> f64 {
-        match self {
-            Self::Full(s) => Trajectory::u_end(&**s, i),
-            Self::ActiveSet(s) => Trajectory::u_end(&**s, i),
-        }
+        self.trajectory().u_end(i)
     }
     fn u_at(&self, i: usize, t: f64) -> f64 {
-        match self {
-            Self::Full(s) => Trajectory::u_at(&**s, i, t),
-            Self::ActiveSet(s) => Trajectory::u_at(&**s, i, t),
-        }
+        self.trajectory().u_at(i, t)
     }
 }
