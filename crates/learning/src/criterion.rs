@@ -150,23 +150,51 @@ impl EdgeRegression {
     /// [`EdgeRegression::add`] for few edges: one pass with the branch (the same numbers).
     fn add_one_pass(&mut self, w: f64, gamma: &[f64], delta_p: &[f64]) {
         for j in 0..self.shift.len() {
-            self.p_total[j] += delta_p[j];
-            let (d, fa) = (delta_p[j], self.last_f[j]);
-            let f = if d.abs() < crate::timing::SMALL_STEP {
-                fa + (1.0 - fa) * crate::timing::small_one_minus_decay(d)
-            } else {
-                -(-self.p_total[j]).exp_m1()
-            };
-            let g = gamma[j] - self.shift[j];
-            let ga = self.last_g[j];
-            self.sums[0][j] += w * (ga + g);
-            self.sums[1][j] += w * (fa + f);
-            self.sums[2][j] += w * (ga * ga + g * g);
-            self.sums[3][j] += w * (fa * fa + f * f);
-            self.sums[4][j] += w * (ga * fa + g * f);
-            self.last_g[j] = g;
-            self.last_f[j] = f;
+            self.add_edge(j, w, gamma[j], delta_p[j]);
         }
+    }
+
+    /// One edge's step (half-weight `w = h/2`) ending at `gamma` with `∫p = delta_p`; the
+    /// interval's length is advanced separately ([`EdgeRegression::add_time`]).
+    #[inline]
+    pub(crate) fn add_edge(&mut self, j: usize, w: f64, gamma: f64, delta_p: f64) {
+        self.p_total[j] += delta_p;
+        let fa = self.last_f[j];
+        let f = if delta_p.abs() < crate::timing::SMALL_STEP {
+            fa + (1.0 - fa) * crate::timing::small_one_minus_decay(delta_p)
+        } else {
+            -(-self.p_total[j]).exp_m1()
+        };
+        let g = gamma - self.shift[j];
+        let ga = self.last_g[j];
+        self.sums[0][j] += w * (ga + g);
+        self.sums[1][j] += w * (fa + f);
+        self.sums[2][j] += w * (ga * ga + g * g);
+        self.sums[3][j] += w * (fa * fa + f * f);
+        self.sums[4][j] += w * (ga * fa + g * f);
+        self.last_g[j] = g;
+        self.last_f[j] = f;
+    }
+
+    /// Advance the interval's length by `h` (the per-edge sums are added edge by edge).
+    pub(crate) fn add_time(&mut self, h: f64) {
+        self.weight += h;
+    }
+
+    /// Edge j's `(γ − shift, F)` at its last update.
+    pub(crate) fn edge_state(&self, j: usize, gamma: f64) -> (f64, f64) {
+        (gamma - self.shift[j], self.last_f[j])
+    }
+
+    /// Add a whole run of edge j computed in closed form: its five sums, `∫p`, and γ at the
+    /// run's end.
+    pub(crate) fn add_run(&mut self, j: usize, sums: [f64; 5], delta_p: f64, gamma: f64) {
+        self.p_total[j] += delta_p;
+        for (s, v) in self.sums.iter_mut().zip(sums) {
+            s[j] += v;
+        }
+        self.last_g[j] = gamma - self.shift[j];
+        self.last_f[j] = -(-self.p_total[j]).exp_m1();
     }
 
     /// The fits of every edge over the interval so far.
@@ -292,6 +320,23 @@ impl NoiseFloor {
             self.next += 1;
             let h = &self.history;
             let d3 = h[3][i] - 3.0 * h[2][i] + 3.0 * h[1][i] - h[0][i];
+            self.values.push(d3.abs());
+        }
+    }
+
+    /// Feed one sample of n neurons held elsewhere: `x(age, i)` is neuron i's activity `age`
+    /// samples ago (0 = this one); `samples` counts the samples so far, this one included.
+    /// The same differences as [`NoiseFloor::observe`] of the full vectors.
+    pub(crate) fn observe_held(
+        &mut self,
+        n: usize,
+        samples: usize,
+        x: impl Fn(usize, usize) -> f64,
+    ) {
+        if samples >= 4 {
+            let i = self.next % n;
+            self.next += 1;
+            let d3 = x(0, i) - 3.0 * x(1, i) + 3.0 * x(2, i) - x(3, i);
             self.values.push(d3.abs());
         }
     }

@@ -3,8 +3,9 @@
 use crate::criterion::{EdgeCriterion, EdgeFit, EdgeRegression, NoiseFloor};
 use crate::period::OnsetDetector;
 use crate::rewiring::Rewiring;
+use crate::sparse::SparseState;
 use crate::timing::TimingRule;
-use wlc::{Couplings, Network, Pathway, WlcError};
+use wlc::{Couplings, Network, Pathway, SparseSample, WlcError};
 
 /// Where the learner is in algorithm S0–S2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -135,6 +136,9 @@ pub struct Learner {
     noise_sd: f64,
     converged_at: Option<f64>,
     threshold: f64,
+    // Set by the first active-set sample; then full vectors are refused.
+    sparse: Option<Box<SparseState>>,
+    dense_seen: bool,
 }
 
 impl Learner {
@@ -185,6 +189,8 @@ impl Learner {
             noise_sd: 0.0,
             converged_at: None,
             threshold: config.criterion.threshold,
+            sparse: None,
+            dense_seen: false,
             config,
         })
     }
@@ -219,9 +225,34 @@ impl Learner {
         w
     }
 
-    /// The current couplings γ.
+    /// The current couplings γ. After [`Learner::observe_sparse`] the entries of edges whose
+    /// neurons have been quiescent since their last update are brought up to date only when
+    /// they become active, an interval ends, or [`Learner::settle`] is called; read
+    /// [`Learner::gamma_of`] for one current value in between.
     pub fn gamma(&self) -> &[f64] {
         self.timing.gamma()
+    }
+
+    /// γ_j now, whichever way the learner observes (O(1)).
+    ///
+    /// ```
+    /// let l = learning::Learner::new(learning::LearnerConfig::new(1e-4, vec![0.3, 0.5, 0.7])).unwrap();
+    /// assert_eq!(l.gamma_of(1), 0.5);
+    /// ```
+    pub fn gamma_of(&self, j: usize) -> f64 {
+        match &self.sparse {
+            Some(s) => s.gamma_of(j, &self.timing),
+            None => self.timing.gamma()[j],
+        }
+    }
+
+    /// Bring every entry of [`Learner::gamma`] up to date (after active-set samples; a no-op
+    /// otherwise). O(n).
+    pub fn settle(&mut self) {
+        if let Some(s) = self.sparse.as_mut() {
+            let regression = (self.phase != Phase::Warmup).then_some(&mut self.regression);
+            s.close_all(&mut self.timing, regression, true);
+        }
     }
 
     /// The convergence exponent κ = min_j ⟨p_j⟩ (paper eq. 13) of the last full interval.
@@ -231,7 +262,10 @@ impl Learner {
 
     /// The period estimated from the observations (model units).
     pub fn period(&self) -> Option<f64> {
-        self.onsets.period()
+        match &self.sparse {
+            Some(s) => s.period(),
+            None => self.onsets.period(),
+        }
     }
 
     /// The fits (e_j, α̂_j, ⟨p_j⟩) of the last full interval.
@@ -301,6 +335,13 @@ impl Learner {
                 allowed: "a finite activity",
             });
         }
+        if self.sparse.is_some() {
+            return Err(WlcError::MixedObservations {
+                before: "active-set samples",
+                got: "a full activity vector",
+            });
+        }
+        self.dense_seen = true;
         let h = self.timing.last_t().map_or(0.0, |t0| t - t0);
         self.noise.observe(x);
         self.timing
@@ -314,6 +355,86 @@ impl Learner {
         {
             report = self.end_interval(t);
         }
+        Ok(report)
+    }
+
+    /// Feed one sample of a teacher integrated on its active set
+    /// ([`wlc::ActiveSetSolver::sparse_sample`]): the same learner as [`Learner::observe`] of
+    /// the full vector, at O(members) work per sample instead of O(n). Edges with both neurons
+    /// quiescent advance in closed form ([`crate::lazy`]: γ within ~1e-11 of the
+    /// sample-by-sample rule). Times must increase.
+    ///
+    /// ```
+    /// use learning::{Learner, LearnerConfig};
+    /// use wlc::{ActiveSetSolver, Couplings, Network, Pathway, SparseSample, Tolerances, initial_state};
+    /// let n = 30;
+    /// let alpha: Vec<f64> = (0..n).map(|j| 0.3 + 0.4 * j as f64 / n as f64).collect();
+    /// let net = Network::new(Pathway::ascending(n).unwrap(), Couplings::teacher(alpha).unwrap(), 1e-4).unwrap();
+    /// let mut teacher = ActiveSetSolver::new(net, 0.0, &initial_state(n, 0, 1e-4), Tolerances::default()).unwrap();
+    /// let (mut dense, mut sparse) = (Learner::new(LearnerConfig::new(1e-4, vec![0.5; n])).unwrap(),
+    ///     Learner::new(LearnerConfig::new(1e-4, vec![0.5; n])).unwrap());
+    /// let (mut x, mut s) = (vec![0.0; n], SparseSample::default());
+    /// for k in 0..20_000 {
+    ///     let t = k as f64 * 0.1;
+    ///     teacher.advance_to(t).unwrap();
+    ///     teacher.dense_x(t, &mut x);
+    ///     teacher.sparse_sample(t, &mut s);
+    ///     dense.observe(t, &x).unwrap();
+    ///     sparse.observe_sparse(&s).unwrap();
+    /// }
+    /// sparse.settle();
+    /// assert_eq!(dense.intervals(), sparse.intervals());
+    /// for (a, b) in dense.gamma().iter().zip(sparse.gamma()) {
+    ///     assert!((a - b).abs() < 1e-9);
+    /// }
+    /// ```
+    ///
+    /// # Errors
+    /// A sample of another size or with a non-finite value, or one after full vectors.
+    pub fn observe_sparse(
+        &mut self,
+        sample: &SparseSample,
+    ) -> Result<Option<IterationReport>, WlcError> {
+        if sample.len() != self.len() {
+            return Err(WlcError::LengthMismatch {
+                what: "an active-set sample",
+                got: sample.len(),
+                n: self.len(),
+            });
+        }
+        if self.dense_seen {
+            return Err(WlcError::MixedObservations {
+                before: "full activity vectors",
+                got: "an active-set sample",
+            });
+        }
+        check_sparse(sample)?;
+        let n = self.len();
+        let mut state = self
+            .sparse
+            .take()
+            .unwrap_or_else(|| Box::new(SparseState::new(n, self.config.switch_margin)));
+        let warm = self.phase == Phase::Warmup;
+        state.observe(
+            sample,
+            self.wiring.sigma(),
+            &mut self.timing,
+            (!warm).then_some(&mut self.regression),
+        );
+        state.observe_noise(&mut self.noise);
+        let mut report = None;
+        if let Some(onset) = state.observe_onset()
+            && onset.is_reference
+        {
+            state.close_all(
+                &mut self.timing,
+                (!warm).then_some(&mut self.regression),
+                false,
+            );
+            report = self.end_interval(sample.t);
+            state.restart(self.wiring.sigma());
+        }
+        self.sparse = Some(state);
         Ok(report)
     }
 
@@ -406,4 +527,46 @@ impl Learner {
         self.regression.start(&gamma);
         Some(report)
     }
+}
+
+/// A sample's members in range and every number finite.
+fn check_sparse(sample: &SparseSample) -> Result<(), WlcError> {
+    let n = sample.len();
+    if let Some(&i) = sample.members.iter().find(|&&i| i >= n) {
+        return Err(WlcError::NeuronOutOfRange {
+            neuron: i as i64 + 1,
+            n,
+        });
+    }
+    if sample.members.len() != sample.x.len() {
+        return Err(WlcError::LengthMismatch {
+            what: "an active-set sample's member values",
+            got: sample.x.len(),
+            n: sample.members.len(),
+        });
+    }
+    let bad = sample
+        .members
+        .iter()
+        .zip(&sample.x)
+        .find(|(_, v)| !v.is_finite())
+        .map(|(&i, &v)| (i, v))
+        .or_else(|| (!sample.sum.is_finite()).then_some((0, sample.sum)))
+        .or_else(|| {
+            sample
+                .law
+                .y
+                .iter()
+                .find(|y| !y.is_finite())
+                .map(|&y| (0, y))
+        });
+    if let Some((index, value)) = bad {
+        return Err(WlcError::CouplingOutOfRange {
+            what: "observation x",
+            index,
+            value,
+            allowed: "a finite activity",
+        });
+    }
+    Ok(())
 }

@@ -18,9 +18,11 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod criterion;
+mod lazy;
 pub mod learner;
 pub mod period;
 pub mod rewiring;
+mod sparse;
 pub mod timing;
 
 mod vector;

@@ -30,20 +30,49 @@ pub struct Onset {
 /// assert!((on.t - 0.5).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone)]
-pub struct OnsetDetector {
+pub struct OnsetDetector<F = Vec<f64>> {
     margin: f64,
     winner: Option<usize>,
     reference: Option<usize>,
-    history: VecDeque<(f64, Vec<f64>)>,
+    history: VecDeque<(f64, F)>,
     last_reference_onset: Option<f64>,
     period: Option<f64>,
 }
 
 const HISTORY: usize = 256;
 
-impl OnsetDetector {
-    /// `margin`: how far a neuron must exceed the winner to take over.
-    pub fn new(margin: f64) -> Self {
+/// One sample as the detector keeps it: any neuron's activity on demand.
+///
+/// ```
+/// use learning::period::Frame;
+/// assert_eq!(vec![0.1, 0.7].value(1), 0.7);
+/// ```
+pub trait Frame {
+    /// `x_i`.
+    fn value(&self, i: usize) -> f64;
+}
+
+impl Frame for Vec<f64> {
+    fn value(&self, i: usize) -> f64 {
+        self[i]
+    }
+}
+
+impl Frame for wlc::SparseSample {
+    fn value(&self, i: usize) -> f64 {
+        self.x_of(i)
+    }
+}
+
+impl<F: Frame> OnsetDetector<F> {
+    /// A detector of frames of type `F`; `margin`: how far a neuron must exceed the winner to
+    /// take over.
+    ///
+    /// ```
+    /// let d = learning::OnsetDetector::<wlc::SparseSample>::with_margin(0.05);
+    /// assert!(d.winner().is_none());
+    /// ```
+    pub fn with_margin(margin: f64) -> Self {
         Self {
             margin,
             winner: None,
@@ -69,31 +98,39 @@ impl OnsetDetector {
         self.period
     }
 
-    /// Feed a sample; returns the onset confirmed by it, if any.
-    pub fn observe(&mut self, t: f64, x: &[f64]) -> Option<Onset> {
-        // The oldest sample's buffer takes the newest: no allocation per sample.
-        let mut newest = match self.history.len() {
-            HISTORY => self.history.pop_front().map_or_else(Vec::new, |(_, v)| v),
-            _ => Vec::with_capacity(x.len()),
+    /// The buffer the next frame may be written into: the oldest one once the history is
+    /// full (no allocation per sample).
+    pub fn spare_frame(&mut self) -> Option<F> {
+        (self.history.len() == HISTORY)
+            .then(|| self.history.pop_front().map(|(_, f)| f))
+            .flatten()
+    }
+
+    /// Feed the sample `frame` at `t` whose most active neuron is `best`; returns the onset
+    /// confirmed by it, if any.
+    pub fn observe_frame(&mut self, t: f64, frame: F, best: usize) -> Option<Onset> {
+        if self.history.len() == HISTORY {
+            self.history.pop_front();
+        }
+        let (x_best, x_w) = match self.winner {
+            Some(w) => (frame.value(best), frame.value(w)),
+            None => (0.0, 0.0),
         };
-        newest.clear();
-        newest.extend_from_slice(x);
-        self.history.push_back((t, newest));
-        let best = wlc::argmax(x);
+        self.history.push_back((t, frame));
         let Some(w) = self.winner else {
             self.winner = Some(best);
             return None;
         };
-        if best == w || x[best] <= x[w] + self.margin {
+        if best == w || x_best <= x_w + self.margin {
             return None;
         }
         // Date the crossing: the last sign change of x_best − x_w in the history.
         let mut t_cross = t;
-        let samples: Vec<&(f64, Vec<f64>)> = self.history.iter().collect();
-        for k in (1..samples.len()).rev() {
-            let (ta, xa) = samples[k - 1];
-            let (tb, xb) = samples[k];
-            let (da, db) = (xa[best] - xa[w], xb[best] - xb[w]);
+        for k in (1..self.history.len()).rev() {
+            let (ta, xa) = &self.history[k - 1];
+            let (tb, xb) = &self.history[k];
+            let (da, db) = (xa.value(best) - xa.value(w), xb.value(best) - xb.value(w));
+            let (ta, tb) = (*ta, *tb);
             if da <= 0.0 && db > 0.0 {
                 t_cross = ta + (tb - ta) * (-da) / (db - da);
                 break;
@@ -113,5 +150,20 @@ impl OnsetDetector {
             neuron: best,
             is_reference,
         })
+    }
+}
+
+impl OnsetDetector {
+    /// `margin`: how far a neuron must exceed the winner to take over.
+    pub fn new(margin: f64) -> Self {
+        Self::with_margin(margin)
+    }
+
+    /// Feed a sample; returns the onset confirmed by it, if any.
+    pub fn observe(&mut self, t: f64, x: &[f64]) -> Option<Onset> {
+        let mut frame = self.spare_frame().unwrap_or_default();
+        frame.clear();
+        frame.extend_from_slice(x);
+        self.observe_frame(t, frame, wlc::argmax(x))
     }
 }

@@ -241,6 +241,36 @@ impl TimingRule {
         x_last.copy_from_slice(x);
     }
 
+    /// One edge's step of length `h` between two samples, each given as
+    /// `(x_σ(j), x_j, Σx)`: the update [`TimingRule::observe_into`] makes of that edge.
+    /// Returns `ΔP_j`.
+    #[inline]
+    pub(crate) fn step_edge(
+        &mut self,
+        j: usize,
+        h: f64,
+        a: (f64, f64, f64),
+        b: (f64, f64, f64),
+    ) -> f64 {
+        let e = self.epsilon;
+        let dp = 0.5 * h * (p_term(a.0, a.1) + p_term(b.0, b.1));
+        let da =
+            0.5 * h * (drive_term(a.0, a.1, a.2, e) + drive_term(b.0, b.1, b.2, e)) - (b.0 - a.0);
+        let (decay, weight) = decay_and_phi(dp);
+        self.gamma[j] = self.gamma[j] * decay + da * weight;
+        dp
+    }
+
+    /// γ, to be changed by the learner's closed-form runs.
+    pub(crate) fn gamma_mut(&mut self) -> &mut [f64] {
+        &mut self.gamma
+    }
+
+    /// ε of the rule.
+    pub(crate) fn epsilon(&self) -> f64 {
+        self.epsilon
+    }
+
     /// [`TimingRule::observe_into`] discarding `ΔP`.
     pub fn observe(&mut self, sigma: &[usize], t: f64, x: &[f64]) {
         let mut dp = vec![0.0; self.gamma.len()];

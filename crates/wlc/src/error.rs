@@ -114,6 +114,16 @@ pub enum WlcError {
         /// Why not.
         why: String,
     },
+    /// A learner fed full activity vectors and active-set samples in one run.
+    #[error(
+        "a learner observes either full activity vectors or active-set samples, not both: it got {got} after {before}"
+    )]
+    MixedObservations {
+        /// What it saw first.
+        before: &'static str,
+        /// What came after.
+        got: &'static str,
+    },
     /// Calibration could not reach a target duration.
     #[error("duration {target_s} s for neuron {neuron} is unreachable: {why}")]
     UnreachableDuration {

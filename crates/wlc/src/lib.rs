@@ -46,7 +46,8 @@ pub use durations::{
 };
 pub use error::{Result, WlcError};
 pub use integrate::{
-    ActiveSetSolver, Integration, Method, NetworkSolver, QuiescentLaw, Solver, Stats, Tolerances,
+    ActiveSetSolver, Integration, LawConstants, Method, NetworkSolver, QuiescentLaw, Solver,
+    SparseSample, Stats, Tolerances,
 };
 pub use motifs::{ActivityTrace, DynMotifs, Motifs, ReadActivity, WinnerLog, check_backend};
 pub use network::{Couplings, DenseNetwork, LogSystem, Network};

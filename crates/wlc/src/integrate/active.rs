@@ -42,10 +42,11 @@
 //! Cost: O(K + trailing) per right-hand side instead of O(n); sampling all n neurons costs
 //! two multiply-adds per quiescent neuron.
 
-use super::{Method, Solver, Stats, Tolerances, check_state};
+use super::{LawConstants, Method, Solver, SparseSample, Stats, Tolerances, check_state};
 use crate::durations::Trajectory;
 use crate::error::Result;
 use crate::network::{LogSystem, Network};
+use std::sync::Arc;
 
 /// How a WLC network is integrated.
 ///
@@ -202,8 +203,7 @@ pub struct ActiveSetSolver {
     network: Network,
     tol: Tolerances,
     method: Method,
-    a: Vec<f64>,
-    b: Vec<f64>,
+    constants: Arc<LawConstants>,
     members: Vec<usize>,
     slot: Vec<usize>,
     inner: Solver<Reduced>,
@@ -228,7 +228,7 @@ impl ActiveSetSolver {
         let n = network.len();
         check_state(x0, n)?;
         super::check_tolerances(tol)?;
-        let (a, b) = law_constants(&network);
+        let constants = Arc::new(law_constants(&network));
         let epsilon = network.epsilon();
         let window = forward_window(epsilon, tol.atol, n);
         let members: Vec<usize> = (0..n).collect();
@@ -247,8 +247,7 @@ impl ActiveSetSolver {
             network,
             tol,
             method: Method::Dop853,
-            a,
-            b,
+            constants,
             slot: (0..n).collect(),
             members,
             retired: Stats::default(),
@@ -300,7 +299,7 @@ impl ActiveSetSolver {
 
     /// The law's constants `(a_i, b_i)` of neuron `i`.
     pub fn law_constants(&self, i: usize) -> (f64, f64) {
-        (self.a[i], self.b[i])
+        (self.constants.a[i], self.constants.b[i])
     }
 
     /// The quiescent law at the end of the last step.
@@ -327,7 +326,7 @@ impl ActiveSetSolver {
     pub fn u_of(&self, i: usize) -> f64 {
         match self.slot[i] {
             QUIESCENT => {
-                let (a, b) = (self.a[i], self.b[i]);
+                let (a, b) = (self.constants.a[i], self.constants.b[i]);
                 self.law().x(a, b).ln()
             }
             s => self.inner.u()[s],
@@ -378,7 +377,7 @@ impl ActiveSetSolver {
         let m = self.members.len();
         let mut buf = [0.0; 3];
         let law = self.dense_law(t, &mut buf);
-        for ((o, &a), &b) in out.iter_mut().zip(&self.a).zip(&self.b) {
+        for ((o, &a), &b) in out.iter_mut().zip(&self.constants.a).zip(&self.constants.b) {
             *o = law.x(a, b);
         }
         for (k, &i) in self.members[..m].iter().enumerate() {
@@ -395,6 +394,43 @@ impl ActiveSetSolver {
         QuiescentLaw {
             y: *buf,
             epsilon: self.network.epsilon(),
+        }
+    }
+
+    /// The sample at `t` in `[t_prev, t]` in the solver's own terms (members, law, Σx) into
+    /// `out`, reusing its buffers: what [`ActiveSetSolver::dense_x`] gives, at O(members)
+    /// cost.
+    ///
+    /// ```
+    /// use wlc::{ActiveSetSolver, Couplings, Network, Pathway, SparseSample, Tolerances, initial_state};
+    /// let n = 40;
+    /// let net = Network::new(Pathway::ascending(n).unwrap(),
+    ///     Couplings::teacher(vec![0.5; n]).unwrap(), 1e-4).unwrap();
+    /// let mut s = ActiveSetSolver::new(net, 0.0, &initial_state(n, 0, 1e-4), Tolerances::default()).unwrap();
+    /// s.advance_to(200.0).unwrap();
+    /// let (mut sparse, mut dense, mut again) = (SparseSample::default(), vec![0.0; n], vec![0.0; n]);
+    /// s.sparse_sample(200.0, &mut sparse);
+    /// s.dense_x(200.0, &mut dense);
+    /// sparse.to_dense(&mut again);
+    /// assert_eq!(dense, again);
+    /// assert!(((sparse.sum - dense.iter().sum::<f64>()) / sparse.sum).abs() < 1e-14);
+    /// ```
+    pub fn sparse_sample(&self, t: f64, out: &mut SparseSample) {
+        let m = self.members.len();
+        let mut buf = [0.0; 3];
+        out.t = t;
+        out.law = self.dense_law(t, &mut buf);
+        out.members.clear();
+        out.members.extend_from_slice(&self.members);
+        out.x.clear();
+        out.x
+            .extend((0..m).map(|k| self.inner.dense_u_component(k, t).exp()));
+        let [q0, q1, q2] = self.inner.system().quiescent;
+        let [y0, y1, y2] = out.law.y;
+        let e = out.law.epsilon;
+        out.sum = out.x.iter().sum::<f64>() + e * (q0 * y0 + e * (q1 * y1 + e * q2 * y2));
+        if !Arc::ptr_eq(&out.constants, &self.constants) {
+            out.constants = Arc::clone(&self.constants);
         }
     }
 
@@ -451,7 +487,9 @@ impl ActiveSetSolver {
         // A member outside the window stays until it and its predecessor follow the law.
         let off_law = |i: usize| match self.slot[i] {
             QUIESCENT => false,
-            s => (u[s] - law.x(self.a[i], self.b[i]).ln()).abs() >= self.release,
+            s => {
+                (u[s] - law.x(self.constants.a[i], self.constants.b[i]).ln()).abs() >= self.release
+            }
         };
         for &i in &self.members {
             if self.wanted[i] {
@@ -500,8 +538,8 @@ impl ActiveSetSolver {
                 members.push(i);
             } else {
                 quiescent[0] += 1.0;
-                quiescent[1] += self.a[i];
-                quiescent[2] += self.b[i];
+                quiescent[1] += self.constants.a[i];
+                quiescent[2] += self.constants.b[i];
                 self.slot[i] = QUIESCENT;
             }
         }
@@ -509,11 +547,11 @@ impl ActiveSetSolver {
             if self.slot[i] != QUIESCENT {
                 continue;
             }
-            u.push(law.x(self.a[i], self.b[i]).ln());
+            u.push(law.x(self.constants.a[i], self.constants.b[i]).ln());
             members.push(i);
             quiescent[0] -= 1.0;
-            quiescent[1] -= self.a[i];
-            quiescent[2] -= self.b[i];
+            quiescent[1] -= self.constants.a[i];
+            quiescent[2] -= self.constants.b[i];
         }
         // Nobody quiescent: the sums are exactly zero, whatever rounding left in them.
         if quiescent[0] == 0.0 {
@@ -549,8 +587,8 @@ impl ActiveSetSolver {
                 let p = pathway.predecessor(i);
                 let up = match self.slot[p] {
                     QUIESCENT => Upstream::Law {
-                        a: self.a[p],
-                        b: self.b[p],
+                        a: self.constants.a[p],
+                        b: self.constants.b[p],
                     },
                     s => Upstream::Slot(s),
                 };
@@ -583,7 +621,9 @@ impl Trajectory for ActiveSetSolver {
         match self.slot[i] {
             QUIESCENT => {
                 let mut buf = [0.0; 3];
-                self.dense_law(t, &mut buf).x(self.a[i], self.b[i]).ln()
+                self.dense_law(t, &mut buf)
+                    .x(self.constants.a[i], self.constants.b[i])
+                    .ln()
             }
             s => self.inner.dense_u_component(s, t),
         }
@@ -591,17 +631,18 @@ impl Trajectory for ActiveSetSolver {
 }
 
 /// `(a_i, b_i)` of every neuron (module docs).
-fn law_constants(network: &Network) -> (Vec<f64>, Vec<f64>) {
+fn law_constants(network: &Network) -> LawConstants {
     let pathway = network.pathway();
     let alpha = network.couplings();
     let c = |i: usize| 2.0 - alpha[pathway.predecessor(i)];
-    (0..network.len())
+    let (a, b) = (0..network.len())
         .map(|i| {
             let ci = c(i);
             let cp = c(pathway.predecessor(i));
             (1.0 + ci, (1.0 + ci) * (2.0 + ci) + ci * (1.0 + cp))
         })
-        .unzip()
+        .unzip();
+    LawConstants { a, b }
 }
 
 /// How far (in `ln x`) a member outside the window may be from the law when it leaves the

@@ -1,7 +1,7 @@
 //! One type for a network integrated either way ([`Integration`]), for code that lets the user
 //! choose.
 
-use super::{ActiveSetSolver, Integration, Solver, Stats, Tolerances};
+use super::{ActiveSetSolver, Integration, Solver, SparseSample, Stats, Tolerances};
 use crate::durations::Trajectory;
 use crate::error::Result;
 use crate::network::Network;
@@ -96,6 +96,19 @@ impl NetworkSolver {
         match self {
             Self::Full(s) => s.dense_x(t, out),
             Self::ActiveSet(s) => s.dense_x(t, out),
+        }
+    }
+
+    /// The sample at `t` in `[t_prev, t]` as the active set holds it
+    /// ([`ActiveSetSolver::sparse_sample`]); false (and `out` untouched) under the full
+    /// integrator.
+    pub fn sparse_sample(&self, t: f64, out: &mut SparseSample) -> bool {
+        match self {
+            Self::Full(_) => false,
+            Self::ActiveSet(s) => {
+                s.sparse_sample(t, out);
+                true
+            }
         }
     }
 

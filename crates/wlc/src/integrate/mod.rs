@@ -95,9 +95,11 @@ mod dop853;
 mod dopri5;
 mod either;
 mod kernels;
+mod sparse;
 
 pub use active::{ActiveSetSolver, Integration, QuiescentLaw};
 pub use either::NetworkSolver;
+pub use sparse::{LawConstants, SparseSample};
 
 use kernels::{combine, inverse_error_scale, scaled_square_sum, views, weighted};
 use std::cell::{Cell, RefCell};
