@@ -50,7 +50,7 @@ pub const MAX_POINTS: usize = 100_000;
 /// let mut r = mimic::recorder::Recorder::new(2, vec![0.5; 2], vec![0.5; 2], 1.0);
 /// for k in 0..4 {
 ///     r.sample(&Sample { index: k, t_s: k as f64, t: k as f64, x: &[0.9, 0.1],
-///         observed: &[0.9, 0.1], y: None, learner: None });
+///         observed: &[0.9, 0.1], sparse: None, y: None, learner: None });
 /// }
 /// assert_eq!(r.teacher.trace.t, vec![0.0, 2.0]);
 /// assert_eq!(r.teacher.max_x, 0.9);

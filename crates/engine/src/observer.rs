@@ -12,10 +12,14 @@ pub struct Sample<'a> {
     pub t_s: f64,
     /// Time, model units.
     pub t: f64,
-    /// The teacher's true activity x(t).
+    /// The teacher's true activity x(t); empty when the run observes sparsely
+    /// ([`crate::Run::sparse_observation`]: then see `sparse`).
     pub x: &'a [f64],
-    /// What the learner saw of it (x plus observation noise).
+    /// What the learner saw of it (x plus observation noise); empty when sparse.
     pub observed: &'a [f64],
+    /// The teacher as its active set holds it, when the run observes sparsely
+    /// ([`wlc::SparseSample::x_of`] gives any neuron's x).
+    pub sparse: Option<&'a wlc::SparseSample>,
     /// The learner's own activity y(t), when its network runs.
     pub y: Option<&'a [f64]>,
     /// The learner after this observation, when there is one.
@@ -82,7 +86,8 @@ pub struct Outcome {
 ///     fn sample(&mut self, _: &Sample<'_>) { self.0 += 1; }
 /// }
 /// let mut c = Count(0);
-/// c.sample(&Sample { index: 0, t_s: 0.0, t: 0.0, x: &[1.0], observed: &[1.0], y: None, learner: None });
+/// c.sample(&Sample { index: 0, t_s: 0.0, t: 0.0, x: &[1.0], observed: &[1.0], sparse: None,
+///     y: None, learner: None });
 /// assert_eq!(c.0, 1);
 /// ```
 pub trait Observer {

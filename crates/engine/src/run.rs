@@ -81,6 +81,7 @@ pub struct Run<'a> {
     learner: Option<Learner>,
     observation: Observation,
     own_network: bool,
+    sparse: bool,
     slots: Vec<Slot<'a>>,
     observers: Vec<&'a mut dyn Observer>,
     last_index: Option<usize>,
@@ -97,6 +98,7 @@ impl<'a> Run<'a> {
             learner: None,
             observation: Observation::exact(),
             own_network: true,
+            sparse: false,
             slots: Vec::new(),
             observers: Vec::new(),
             last_index: None,
@@ -115,6 +117,36 @@ impl<'a> Run<'a> {
     /// Whether the learner's own network y(t) runs (default: yes). A sweep needs only σ and γ.
     pub fn own_network(mut self, on: bool) -> Self {
         self.own_network = on;
+        self
+    }
+
+    /// Let the learner observe a teacher integrated on its active set through its members and
+    /// the quiescent law ([`learning::Learner::observe_sparse`]) instead of all n activities:
+    /// per-sample work independent of n, the same learning. It takes effect only for such a
+    /// teacher, exact observation, no backends and no learner network (otherwise the run
+    /// observes full vectors, as by default); then the [`Sample`]s shown to observers and
+    /// the stop test carry empty `x` and `observed` and the teacher in `sparse`.
+    ///
+    /// ```
+    /// use engine::{Clock, Observation, Run, TeacherSource};
+    /// use learning::{Learner, LearnerConfig};
+    /// use wlc::{Couplings, Integration, Network, Pathway, initial_state};
+    /// let n = 40;
+    /// let net = Network::new(Pathway::ascending(n).unwrap(),
+    ///     Couplings::teacher(vec![0.5; n]).unwrap(), 1e-4).unwrap();
+    /// let teacher = TeacherSource::network_with(net, &initial_state(n, 0, 1e-4), Integration::ActiveSet).unwrap();
+    /// let learner = Learner::new(LearnerConfig::new(1e-4, vec![0.4; n])).unwrap();
+    /// let outcome = Run::new(teacher, Clock::steps(0.1))
+    ///     .learner(learner, Observation::exact())
+    ///     .own_network(false)
+    ///     .sparse_observation(true)
+    ///     .samples(10_000)
+    ///     .run()
+    ///     .unwrap();
+    /// assert!(outcome.learner.unwrap().intervals() >= 1);
+    /// ```
+    pub fn sparse_observation(mut self, on: bool) -> Self {
+        self.sparse = on;
         self
     }
 
@@ -184,6 +216,13 @@ impl<'a> Run<'a> {
             (Some(l), true) => Some(OwnNetwork::new(l)?),
             _ => None,
         };
+        let sparse = self.sparse
+            && self.teacher.is_sparse()
+            && self.observation.sd() == 0.0
+            && self.slots.is_empty()
+            && own.is_none()
+            && self.learner.is_some();
+        let mut sparse_sample = wlc::SparseSample::default();
         let scale = self.clock.seconds_per_unit();
         let mut x = vec![0.0; n];
         let mut seen = vec![0.0; n];
@@ -230,49 +269,61 @@ impl<'a> Run<'a> {
                 slot.backend.advance(input, 1.0 / slot.rate);
                 slot.next += 1;
             }
-            self.teacher.activity(t_s, t, &mut x)?;
-            if let Some(learner) = self.learner.as_mut() {
-                self.observation.apply(&x, &mut seen);
-                if let Some(report) = learner.observe(t, &seen)? {
+            if sparse {
+                self.teacher.sparse_activity(t, &mut sparse_sample)?;
+                if let Some(learner) = self.learner.as_mut()
+                    && let Some(report) = learner.observe_sparse(&sparse_sample)?
+                {
                     for o in self.observers.iter_mut() {
                         o.interval(&report, learner);
                     }
                 }
-                if let Some(o) = own.as_mut() {
-                    o.follow(t, learner.sigma(), learner.gamma())?;
-                    o.y_into(&mut y);
-                }
             } else {
-                seen.copy_from_slice(&x);
-            }
-            // Ticks that fall on this very instant see the observation's x and y.
-            for slot in self.slots.iter_mut() {
-                while slot.next_s() <= t_s {
-                    let input = match slot.role {
-                        Role::Teacher => &x,
-                        Role::Learner => &y,
-                    };
-                    slot.backend.advance(input, 1.0 / slot.rate);
-                    slot.next += 1;
+                self.teacher.activity(t_s, t, &mut x)?;
+                if let Some(learner) = self.learner.as_mut() {
+                    self.observation.apply(&x, &mut seen);
+                    if let Some(report) = learner.observe(t, &seen)? {
+                        for o in self.observers.iter_mut() {
+                            o.interval(&report, learner);
+                        }
+                    }
+                    if let Some(o) = own.as_mut() {
+                        o.follow(t, learner.sigma(), learner.gamma())?;
+                        o.y_into(&mut y);
+                    }
+                } else {
+                    seen.copy_from_slice(&x);
                 }
-            }
-            if own.is_some() {
-                let w = wlc::argmax(&y);
-                if w != own_winner {
-                    learner_switches.push(Switch {
-                        t: t_s,
-                        from: own_winner,
-                        to: w,
-                    });
-                    own_winner = w;
+                // Ticks that fall on this very instant see the observation's x and y.
+                for slot in self.slots.iter_mut() {
+                    while slot.next_s() <= t_s {
+                        let input = match slot.role {
+                            Role::Teacher => &x,
+                            Role::Learner => &y,
+                        };
+                        slot.backend.advance(input, 1.0 / slot.rate);
+                        slot.next += 1;
+                    }
+                }
+                if own.is_some() {
+                    let w = wlc::argmax(&y);
+                    if w != own_winner {
+                        learner_switches.push(Switch {
+                            t: t_s,
+                            from: own_winner,
+                            to: w,
+                        });
+                        own_winner = w;
+                    }
                 }
             }
             let sample = Sample {
                 index: k,
                 t_s,
                 t,
-                x: &x,
-                observed: &seen,
+                x: if sparse { &[] } else { &x },
+                observed: if sparse { &[] } else { &seen },
+                sparse: sparse.then_some(&sparse_sample),
                 y: own.as_ref().map(|_| y.as_slice()),
                 learner: self.learner.as_ref(),
             };
@@ -296,6 +347,9 @@ impl<'a> Run<'a> {
                 break;
             }
             k += 1;
+        }
+        if let Some(l) = self.learner.as_mut() {
+            l.settle();
         }
         let outcome = Outcome {
             stop,

@@ -42,6 +42,19 @@ pub struct RecordedActivity {
     pub rate_hz: f64,
 }
 
+impl NetworkTeacher {
+    /// Step until the last step covers `t`, locating switches on the way.
+    fn advance_to(&mut self, t: f64) -> Result<()> {
+        while self.solver.t() < t {
+            self.solver.step()?;
+            if let Some(tr) = &mut self.tracker {
+                tr.scan(&self.solver, &mut self.switches);
+            }
+        }
+        Ok(())
+    }
+}
+
 impl TeacherSource {
     /// A network started at `x0`, its switches tracked.
     ///
@@ -121,12 +134,7 @@ impl TeacherSource {
     pub fn activity(&mut self, t_s: f64, t: f64, out: &mut [f64]) -> Result<()> {
         match self {
             Self::Network(nt) => {
-                while nt.solver.t() < t {
-                    nt.solver.step()?;
-                    if let Some(tr) = &mut nt.tracker {
-                        tr.scan(&nt.solver, &mut nt.switches);
-                    }
-                }
+                nt.advance_to(t)?;
                 nt.solver.dense_x(t, out);
             }
             Self::Recorded(r) => {
@@ -135,6 +143,39 @@ impl TeacherSource {
             }
         }
         Ok(())
+    }
+
+    /// True for a network integrated on its active set: [`TeacherSource::sparse_activity`]
+    /// works.
+    pub fn is_sparse(&self) -> bool {
+        matches!(self, Self::Network(nt) if nt.solver.integration() == Integration::ActiveSet)
+    }
+
+    /// The activity at `t` (model units) as the active set holds it into `out`; false (and
+    /// `out` untouched) for a teacher that is not a network on its active set.
+    ///
+    /// ```
+    /// use engine::TeacherSource;
+    /// use wlc::{Couplings, Integration, Network, Pathway, SparseSample, initial_state};
+    /// let net = Network::new(Pathway::ascending(40).unwrap(),
+    ///     Couplings::teacher(vec![0.5; 40]).unwrap(), 1e-4).unwrap();
+    /// let x0 = initial_state(40, 0, 1e-4);
+    /// let mut teacher = TeacherSource::network_with(net, &x0, Integration::ActiveSet).unwrap();
+    /// let mut s = SparseSample::default();
+    /// assert!(teacher.sparse_activity(30.0, &mut s).unwrap());
+    /// assert!(s.members.len() < 40 && s.t == 30.0);
+    /// ```
+    ///
+    /// # Errors
+    /// An integrator failure.
+    pub fn sparse_activity(&mut self, t: f64, out: &mut wlc::SparseSample) -> Result<bool> {
+        match self {
+            Self::Network(nt) if nt.solver.integration() == Integration::ActiveSet => {
+                nt.advance_to(t)?;
+                Ok(nt.solver.sparse_sample(t, out))
+            }
+            _ => Ok(false),
+        }
     }
 
     /// Frames in a recording (`None` for a network: it plays for ever).

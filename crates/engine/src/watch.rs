@@ -17,7 +17,7 @@ use wlc::Network;
 /// | `dt` | 0.05 | observation step, model time units |
 /// | `max_periods` | n + 40 | give up after this many teacher periods (by the learner's count) |
 /// | `gamma_tol` | 1e-3 | stop once max_j \|γ_j − α_j\| is below this with the right wiring |
-/// | `integration` | `Full` | how the teacher network is integrated ([`wlc::Integration`]) |
+/// | `integration` | `Full` | how the teacher network is integrated ([`wlc::Integration`]); on the active set the learner observes it sparsely too ([`crate::Run::sparse_observation`]) |
 #[derive(Debug, Clone, PartialEq)]
 pub struct WatchOptions {
     /// Observation step.
@@ -128,25 +128,36 @@ pub fn watch(
     let max_periods = opts.max_periods.unwrap_or(n + 40);
     let mut margins = Margins::default();
     let mut periods_to_tol = None;
+    // An edge last seen outside the tolerance: checked first, so that the test is O(1) per
+    // sample until it comes within; only then are the others scanned for the next one.
+    let mut witness = 0usize;
+    let sparse = opts.integration.resolve(teacher.epsilon(), n) == wlc::Integration::ActiveSet;
     let outcome = Run::new(
         TeacherSource::network_with(teacher.clone(), x0, opts.integration)?.untracked(),
         Clock::steps(opts.dt),
     )
     .learner(learner, Observation::exact())
     .own_network(false)
+    .sparse_observation(sparse)
     .observer(&mut margins)
     .stop_when(|l, s| {
         if l.intervals() > max_periods {
             return Some(StopReason::PeriodsDone);
         }
-        let learned = matches!(l.phase(), Phase::Tuning | Phase::Converged)
-            && l.gamma()
-                .iter()
-                .zip(&alpha)
-                .all(|(g, a)| (g - a).abs() < opts.gamma_tol);
-        if learned {
-            periods_to_tol = Some(s.t / period);
-            return Some(StopReason::Converged);
+        if matches!(l.phase(), Phase::Tuning | Phase::Converged) {
+            let within = |j: usize| (l.gamma_of(j) - alpha[j]).abs() < opts.gamma_tol;
+            let outside = if within(witness) {
+                (1..n).map(|k| (witness + k) % n).find(|&j| !within(j))
+            } else {
+                Some(witness)
+            };
+            match outside {
+                Some(j) => witness = j,
+                None => {
+                    periods_to_tol = Some(s.t / period);
+                    return Some(StopReason::Converged);
+                }
+            }
         }
         (s.t > (max_periods as f64 + 2.0) * period).then_some(StopReason::PeriodsDone)
     })

@@ -415,7 +415,7 @@ impl Learner {
             .take()
             .unwrap_or_else(|| Box::new(SparseState::new(n, self.config.switch_margin)));
         let warm = self.phase == Phase::Warmup;
-        state.observe(
+        let onset = state.observe(
             sample,
             self.wiring.sigma(),
             &mut self.timing,
@@ -423,7 +423,7 @@ impl Learner {
         );
         state.observe_noise(&mut self.noise);
         let mut report = None;
-        if let Some(onset) = state.observe_onset()
+        if let Some(onset) = onset
             && onset.is_reference
         {
             state.close_all(

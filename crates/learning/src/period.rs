@@ -98,6 +98,12 @@ impl<F: Frame> OnsetDetector<F> {
         self.period
     }
 
+    /// The frame seen `age` samples ago (0: the last one), while the history holds it.
+    pub fn recent(&self, age: usize) -> Option<&F> {
+        let len = self.history.len();
+        (age < len).then(|| &self.history[len - 1 - age].1)
+    }
+
     /// The buffer the next frame may be written into: the oldest one once the history is
     /// full (no allocation per sample).
     pub fn spare_frame(&mut self) -> Option<F> {

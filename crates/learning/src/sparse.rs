@@ -6,27 +6,32 @@
 use crate::criterion::{EdgeRegression, NoiseFloor};
 use crate::lazy::{Coefficients, Sums, advance, law_terms, regression_sums};
 use crate::period::{Onset, OnsetDetector};
-use crate::timing::TimingRule;
-use std::collections::VecDeque;
+use crate::timing::{EdgeEnd, TimingRule};
 use std::sync::Arc;
 use wlc::{LawConstants, SparseSample};
 
 const NOT_LAZY: u32 = u32::MAX;
-const NO_SLOT: u32 = u32::MAX;
+const NEVER: u32 = u32::MAX;
 const IN_PREVIOUS: u8 = 1;
 const IN_CURRENT: u8 = 2;
 
-/// What the learner keeps between active-set samples.
+/// Where each neuron sat in the members of the sample with index `stamp`.
+#[derive(Debug, Clone, Copy)]
+struct Slot {
+    stamp: u32,
+    position: u32,
+}
+
+/// What the learner keeps between active-set samples. The samples themselves live in the
+/// onset detector's history (the last one and the one before feed the steps, the last four
+/// the noise floor).
 #[derive(Debug, Clone)]
 pub(crate) struct SparseState {
     n: usize,
-    started: bool,
-    samples: usize,
-    cur: SparseSample,
-    prev: SparseSample,
-    // Where each neuron sits in `cur.members` / `prev.members`.
-    slot_cur: Vec<u32>,
-    slot_prev: Vec<u32>,
+    // Samples seen; the current one has index `samples − 1`.
+    samples: u32,
+    // Member positions of the samples with even and odd index.
+    slots: [Vec<Slot>; 2],
     sums: Sums,
     sums_prev: Sums,
     snapshots: Vec<Sums>,
@@ -34,6 +39,8 @@ pub(crate) struct SparseState {
     snapshot_now: Option<u32>,
     // Per edge: the snapshot its closed-form run started from, or NOT_LAZY.
     lazy: Vec<u32>,
+    // Per edge: its terms at the end of its last exact step, and that sample's index.
+    ends: Vec<(u32, EdgeEnd)>,
     coef: Vec<Coefficients>,
     constants: Arc<LawConstants>,
     predecessor: Vec<usize>,
@@ -41,32 +48,31 @@ pub(crate) struct SparseState {
     active: Vec<usize>,
     active_prev: Vec<usize>,
     mark: Vec<u8>,
-    recent: VecDeque<SparseSample>,
     onsets: OnsetDetector<SparseSample>,
 }
 
 impl SparseState {
     pub(crate) fn new(n: usize, margin: f64) -> Self {
+        let slot = Slot {
+            stamp: NEVER,
+            position: 0,
+        };
         Self {
             n,
-            started: false,
             samples: 0,
-            cur: SparseSample::default(),
-            prev: SparseSample::default(),
-            slot_cur: vec![NO_SLOT; n],
-            slot_prev: vec![NO_SLOT; n],
+            slots: [vec![slot; n], vec![slot; n]],
             sums: Sums::default(),
             sums_prev: Sums::default(),
             snapshots: Vec::new(),
             snapshot_now: None,
             lazy: vec![NOT_LAZY; n],
+            ends: vec![(NEVER, EdgeEnd::default()); n],
             coef: vec![Coefficients::default(); n],
             constants: Arc::default(),
             predecessor: vec![0; n],
             active: Vec::new(),
             active_prev: Vec::new(),
             mark: vec![0; n],
-            recent: VecDeque::with_capacity(4),
             onsets: OnsetDetector::with_margin(margin),
         }
     }
@@ -78,41 +84,47 @@ impl SparseState {
 
     /// Take the sample `s` under wiring `sigma`: every edge touching a member now or at the
     /// last sample steps exactly (after its closed-form run, if it had one, is closed); edges
-    /// that stopped touching one start a run. `regression` is `None` during warm-up.
+    /// that stopped touching one start a run. `regression` is `None` during warm-up. Returns
+    /// the onset this sample confirms, if any (the caller ends the interval).
     pub(crate) fn observe(
         &mut self,
         s: &SparseSample,
         sigma: &[usize],
         timing: &mut TimingRule,
         mut regression: Option<&mut EdgeRegression>,
-    ) {
+    ) -> Option<Onset> {
+        let k = self.samples;
         self.samples += 1;
+        let mut frame = self.onsets.spare_frame().unwrap_or_default();
+        frame.clone_from(s);
+        let onset = self.onsets.observe_frame(s.t, frame, s.winner());
+        let slots = &mut self.slots[k as usize % 2];
+        for (p, &i) in s.members.iter().enumerate() {
+            slots[i] = Slot {
+                stamp: k,
+                position: p as u32,
+            };
+        }
         if !Arc::ptr_eq(&self.constants, &s.constants) {
             self.constants = Arc::clone(&s.constants);
             self.rewire(sigma);
         }
-        if !self.started {
-            self.started = true;
-            self.cur.clone_from(s);
-            set_slots(&mut self.slot_cur, &self.cur.members, &[]);
+        if k == 0 {
             self.restart(sigma);
-            return;
+            return onset;
         }
-        std::mem::swap(&mut self.prev, &mut self.cur);
-        std::mem::swap(&mut self.slot_prev, &mut self.slot_cur);
-        let stale = std::mem::take(&mut self.cur.members);
-        set_slots(&mut self.slot_cur, &s.members, &stale);
-        self.cur.members = stale;
-        self.cur.clone_from(s);
-        let h = self.cur.t - self.prev.t;
+        let (Some(cur), Some(prev)) = (self.onsets.recent(0), self.onsets.recent(1)) else {
+            return onset;
+        };
+        let h = cur.t - prev.t;
         self.sums_prev = self.sums;
         self.sums.step(
             h,
             timing.epsilon(),
-            law_terms(&self.prev.law),
-            self.prev.sum,
-            law_terms(&self.cur.law),
-            self.cur.sum,
+            law_terms(&prev.law),
+            prev.sum,
+            law_terms(&cur.law),
+            cur.sum,
         );
         self.snapshot_now = None;
         if let Some(r) = regression.as_deref_mut()
@@ -120,22 +132,48 @@ impl SparseState {
         {
             r.add_time(h);
         }
-        self.collect_active();
+        collect_active(
+            &mut self.active,
+            &mut self.mark,
+            &cur.members,
+            &self.predecessor,
+        );
         let before = self.sums_prev;
-        for k in 0..self.active_prev.len() + self.active.len() {
-            let j = if k < self.active_prev.len() {
-                self.active_prev[k]
+        let (slots_cur, slots_prev) = (
+            &self.slots[k as usize % 2],
+            &self.slots[(k as usize + 1) % 2],
+        );
+        let x_cur = |i: usize| activity(cur, slots_cur, k, i);
+        let x_prev = |i: usize| activity(prev, slots_prev, k - 1, i);
+        let (n_prev, n_cur) = (self.active_prev.len(), self.active.len());
+        for e in 0..n_prev + n_cur {
+            let j = if e < n_prev {
+                self.active_prev[e]
             } else {
-                let j = self.active[k - self.active_prev.len()];
+                let j = self.active[e - n_prev];
                 if self.mark[j] & IN_PREVIOUS != 0 {
                     continue;
                 }
                 j
             };
-            self.close_run(j, &before, timing, regression.as_deref_mut());
+            if self.lazy[j] != NOT_LAZY {
+                close_run(
+                    &mut self.lazy[j],
+                    &self.snapshots,
+                    &self.coef[j],
+                    j,
+                    &before,
+                    timing,
+                    regression.as_deref_mut(),
+                );
+            }
             let i = sigma[j];
-            let a = (self.x_prev(i), self.x_prev(j), self.prev.sum);
-            let b = (self.x_cur(i), self.x_cur(j), self.cur.sum);
+            let a = match self.ends[j] {
+                (stamp, end) if stamp == k - 1 => end,
+                _ => timing.edge_end(x_prev(i), x_prev(j), prev.sum),
+            };
+            let b = timing.edge_end(x_cur(i), x_cur(j), cur.sum);
+            self.ends[j] = (k, b);
             let dp = timing.step_edge(j, h, a, b);
             if let Some(r) = regression.as_deref_mut()
                 && h > 0.0
@@ -143,10 +181,13 @@ impl SparseState {
                 r.add_edge(j, 0.5 * h, timing.gamma()[j], dp);
             }
         }
-        for k in 0..self.active_prev.len() {
-            let j = self.active_prev[k];
+        for e in 0..n_prev {
+            let j = self.active_prev[e];
             if self.mark[j] & IN_CURRENT == 0 {
-                self.lazy[j] = self.snapshot();
+                self.lazy[j] = *self.snapshot_now.get_or_insert_with(|| {
+                    self.snapshots.push(self.sums);
+                    (self.snapshots.len() - 1) as u32
+                });
             }
             self.mark[j] &= !IN_PREVIOUS;
         }
@@ -154,28 +195,15 @@ impl SparseState {
             self.mark[j] = IN_PREVIOUS;
         }
         std::mem::swap(&mut self.active, &mut self.active_prev);
+        onset
     }
 
     /// Feed the noise floor the difference of this sample's neuron in rotation.
-    pub(crate) fn observe_noise(&mut self, noise: &mut NoiseFloor) {
-        let mut frame = if self.recent.len() == 4 {
-            self.recent.pop_front().unwrap_or_default()
-        } else {
-            SparseSample::default()
-        };
-        frame.clone_from(&self.cur);
-        self.recent.push_back(frame);
-        let recent = &self.recent;
-        let last = recent.len().saturating_sub(1);
-        noise.observe_held(self.n, self.samples, |age, i| recent[last - age].x_of(i));
-    }
-
-    /// Feed the onset detector this sample.
-    pub(crate) fn observe_onset(&mut self) -> Option<Onset> {
-        let mut frame = self.onsets.spare_frame().unwrap_or_default();
-        frame.clone_from(&self.cur);
-        let best = self.cur.winner();
-        self.onsets.observe_frame(self.cur.t, frame, best)
+    pub(crate) fn observe_noise(&self, noise: &mut NoiseFloor) {
+        let held = (0..4).filter_map(|age| self.onsets.recent(age)).count();
+        noise.observe_held(self.n, held, |age, i| {
+            self.onsets.recent(age).map_or(0.0, |f| f.x_of(i))
+        });
     }
 
     /// Close every closed-form run at the current sample (the end of an interval, or a
@@ -189,7 +217,15 @@ impl SparseState {
         let now = self.sums;
         for j in 0..self.n {
             if self.lazy[j] != NOT_LAZY {
-                self.close_run(j, &now, timing, regression.as_deref_mut());
+                close_run(
+                    &mut self.lazy[j],
+                    &self.snapshots,
+                    &self.coef[j],
+                    j,
+                    &now,
+                    timing,
+                    regression.as_deref_mut(),
+                );
                 if reopen {
                     self.lazy[j] = self.snapshot();
                 }
@@ -205,11 +241,19 @@ impl SparseState {
         self.sums_prev = Sums::default();
         self.snapshots.clear();
         self.snapshot_now = None;
+        self.ends.iter_mut().for_each(|e| e.0 = NEVER);
         for &j in &self.active_prev {
             self.mark[j] = 0;
         }
         self.active_prev.clear();
-        self.collect_active();
+        if let Some(cur) = self.onsets.recent(0) {
+            collect_active(
+                &mut self.active,
+                &mut self.mark,
+                &cur.members,
+                &self.predecessor,
+            );
+        }
         for &j in &self.active {
             self.mark[j] = IN_PREVIOUS;
         }
@@ -225,13 +269,8 @@ impl SparseState {
         match self.lazy[j] {
             NOT_LAZY => timing.gamma()[j],
             id => {
-                advance(
-                    &self.coef[j],
-                    &self.snapshots[id as usize],
-                    &self.sums,
-                    timing.gamma()[j],
-                )
-                .gamma
+                let from = &self.snapshots[id as usize];
+                advance(&self.coef[j], from, &self.sums, timing.gamma()[j]).gamma
             }
         }
     }
@@ -247,75 +286,69 @@ impl SparseState {
         }
     }
 
-    /// The edges touching a member of the current sample into `active`, marked.
-    fn collect_active(&mut self) {
-        self.active.clear();
-        for &i in &self.cur.members {
-            for j in [i, self.predecessor[i]] {
-                if self.mark[j] & IN_CURRENT == 0 {
-                    self.mark[j] |= IN_CURRENT;
-                    self.active.push(j);
-                }
-            }
-        }
-    }
-
     fn snapshot(&mut self) -> u32 {
         *self.snapshot_now.get_or_insert_with(|| {
             self.snapshots.push(self.sums);
             (self.snapshots.len() - 1) as u32
         })
     }
+}
 
-    fn close_run(
-        &mut self,
-        j: usize,
-        to: &Sums,
-        timing: &mut TimingRule,
-        regression: Option<&mut EdgeRegression>,
-    ) {
-        let id = std::mem::replace(&mut self.lazy[j], NOT_LAZY);
-        if id == NOT_LAZY {
-            return;
-        }
-        let from = &self.snapshots[id as usize];
-        if from.same_time(to) {
-            return;
-        }
-        let coef = &self.coef[j];
-        let gamma = timing.gamma()[j];
-        let run = advance(coef, from, to, gamma);
-        if let Some(r) = regression {
-            let (g, f) = r.edge_state(j, gamma);
-            let sums = regression_sums(coef, from, to, gamma, g, f);
-            r.add_run(j, sums, run.delta_p, run.gamma);
-        }
-        timing.gamma_mut()[j] = run.gamma;
-    }
-
-    #[inline]
-    fn x_cur(&self, i: usize) -> f64 {
-        match self.slot_cur[i] {
-            NO_SLOT => self.cur.law_x(i),
-            k => self.cur.x[k as usize],
-        }
-    }
-
-    #[inline]
-    fn x_prev(&self, i: usize) -> f64 {
-        match self.slot_prev[i] {
-            NO_SLOT => self.prev.law_x(i),
-            k => self.prev.x[k as usize],
+/// The edges touching a member (each member's own edge and the edge into it) into `active`,
+/// marked `IN_CURRENT`.
+fn collect_active(
+    active: &mut Vec<usize>,
+    mark: &mut [u8],
+    members: &[usize],
+    predecessor: &[usize],
+) {
+    active.clear();
+    for &i in members {
+        for j in [i, predecessor[i]] {
+            if mark[j] & IN_CURRENT == 0 {
+                mark[j] |= IN_CURRENT;
+                active.push(j);
+            }
         }
     }
 }
 
-/// Point `slot` at `members` (their positions), after clearing the entries of `stale`.
-fn set_slots(slot: &mut [u32], members: &[usize], stale: &[usize]) {
-    for &i in stale {
-        slot[i] = NO_SLOT;
+/// Neuron i's activity in sample `s` (index `stamp`): its member value, else the law's.
+#[inline]
+fn activity(s: &SparseSample, slots: &[Slot], stamp: u32, i: usize) -> f64 {
+    match slots[i] {
+        Slot {
+            stamp: st,
+            position,
+        } if st == stamp => s.x[position as usize],
+        _ => s.law_x(i),
     }
-    for (k, &i) in members.iter().enumerate() {
-        slot[i] = k as u32;
+}
+
+/// Close edge j's open run (if any) at `to`: γ and, outside warm-up, its regression sums.
+fn close_run(
+    lazy: &mut u32,
+    snapshots: &[Sums],
+    coef: &Coefficients,
+    j: usize,
+    to: &Sums,
+    timing: &mut TimingRule,
+    regression: Option<&mut EdgeRegression>,
+) {
+    let id = std::mem::replace(lazy, NOT_LAZY);
+    if id == NOT_LAZY {
+        return;
     }
+    let from = &snapshots[id as usize];
+    if from.same_time(to) {
+        return;
+    }
+    let gamma = timing.gamma()[j];
+    let run = advance(coef, from, to, gamma);
+    if let Some(r) = regression {
+        let (g, f) = r.edge_state(j, gamma);
+        let sums = regression_sums(coef, from, to, gamma, g, f);
+        r.add_run(j, sums, run.delta_p, run.gamma);
+    }
+    timing.gamma_mut()[j] = run.gamma;
 }

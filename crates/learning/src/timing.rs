@@ -117,6 +117,14 @@ pub(crate) fn small_one_minus_decay(z: f64) -> f64 {
     z * (1.0 - z * (0.5 - z / 6.0))
 }
 
+/// One edge's terms at one sample: `x_σ(j)`, `p_j` and `G_σ(j)`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct EdgeEnd {
+    pub successor_x: f64,
+    pub p: f64,
+    pub g: f64,
+}
+
 /// The state of the timing rule: γ and the per-edge sample values of the last observation.
 ///
 /// ```
@@ -241,24 +249,26 @@ impl TimingRule {
         x_last.copy_from_slice(x);
     }
 
-    /// One edge's step of length `h` between two samples, each given as
-    /// `(x_σ(j), x_j, Σx)`: the update [`TimingRule::observe_into`] makes of that edge.
+    /// One edge's step of length `h` between two samples, each given by its
+    /// [`TimingRule::edge_end`]: the update [`TimingRule::observe_into`] makes of that edge.
     /// Returns `ΔP_j`.
     #[inline]
-    pub(crate) fn step_edge(
-        &mut self,
-        j: usize,
-        h: f64,
-        a: (f64, f64, f64),
-        b: (f64, f64, f64),
-    ) -> f64 {
-        let e = self.epsilon;
-        let dp = 0.5 * h * (p_term(a.0, a.1) + p_term(b.0, b.1));
-        let da =
-            0.5 * h * (drive_term(a.0, a.1, a.2, e) + drive_term(b.0, b.1, b.2, e)) - (b.0 - a.0);
+    pub(crate) fn step_edge(&mut self, j: usize, h: f64, a: EdgeEnd, b: EdgeEnd) -> f64 {
+        let dp = 0.5 * h * (a.p + b.p);
+        let da = 0.5 * h * (a.g + b.g) - (b.successor_x - a.successor_x);
         let (decay, weight) = decay_and_phi(dp);
         self.gamma[j] = self.gamma[j] * decay + da * weight;
         dp
+    }
+
+    /// An edge's terms at one sample from `x_σ(j)`, `x_j` and `Σx`.
+    #[inline]
+    pub(crate) fn edge_end(&self, successor_x: f64, x: f64, sum: f64) -> EdgeEnd {
+        EdgeEnd {
+            successor_x,
+            p: p_term(successor_x, x),
+            g: drive_term(successor_x, x, sum, self.epsilon),
+        }
     }
 
     /// γ, to be changed by the learner's closed-form runs.

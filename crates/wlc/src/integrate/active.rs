@@ -148,6 +148,8 @@ struct Reduced {
     upstream: Vec<Upstream>,
     // (count, Σ a_i, Σ b_i) over the quiescent neurons.
     quiescent: [f64; 3],
+    // The build of the right-hand side this CPU runs (as the full network's).
+    level: crate::simd::Level,
 }
 
 impl LogSystem for Reduced {
@@ -155,7 +157,30 @@ impl LogSystem for Reduced {
         self.weight.len() + 3
     }
 
+    #[inline(always)]
     fn rhs_log(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
+        match self.level {
+            // SAFETY: `level` checked that the CPU has these features.
+            #[cfg(target_arch = "x86_64")]
+            crate::simd::Level::Avx2Fma | crate::simd::Level::Avx512 => unsafe {
+                self.rhs_log_avx2_fma(u, x, du)
+            },
+            crate::simd::Level::Baseline => self.rhs_log_with::<false>(u, x, du),
+        }
+    }
+}
+
+impl Reduced {
+    /// The right-hand side compiled for AVX2 with fused multiply-adds in `exp` (the reduced
+    /// system is short: AVX-512 would hold mostly remainders).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn rhs_log_avx2_fma(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
+        self.rhs_log_with::<true>(u, x, du);
+    }
+
+    #[inline(always)]
+    fn rhs_log_with<const FUSED: bool>(&self, u: &[f64], x: &mut [f64], du: &mut [f64]) {
         let m = self.weight.len();
         let e = self.epsilon;
         let law = QuiescentLaw {
@@ -163,7 +188,7 @@ impl LogSystem for Reduced {
             epsilon: e,
         };
         // x = eᵘ and du = ε e⁻ᵘ from one range reduction, as the full right-hand side does.
-        let mut sum = crate::fastexp::exp_pair_and_sum::<false>(&u[..m], &mut x[..m], du, e);
+        let mut sum = crate::fastexp::exp_pair_and_sum::<FUSED>(&u[..m], &mut x[..m], du, e);
         let [q0, q1, q2] = self.quiescent;
         let [y0, y1, y2] = law.y;
         sum += e * (q0 * y0 + e * (q1 * y1 + e * q2 * y2));
@@ -241,6 +266,7 @@ impl ActiveSetSolver {
             weight: Vec::new(),
             upstream: Vec::new(),
             quiescent: [0.0; 3],
+            level: crate::simd::level(0),
         };
         let mut solver = Self {
             inner: Solver::from_log_state(reduced, t0, u, tol, Method::Dop853),
@@ -381,7 +407,7 @@ impl ActiveSetSolver {
             *o = law.x(a, b);
         }
         for (k, &i) in self.members[..m].iter().enumerate() {
-            out[i] = self.inner.dense_u_component(k, t).exp();
+            out[i] = crate::fastexp::exp(self.inner.dense_u_component(k, t));
         }
     }
 
@@ -417,14 +443,20 @@ impl ActiveSetSolver {
     /// ```
     pub fn sparse_sample(&self, t: f64, out: &mut SparseSample) {
         let m = self.members.len();
-        let mut buf = [0.0; 3];
         out.t = t;
-        out.law = self.dense_law(t, &mut buf);
         out.members.clear();
         out.members.extend_from_slice(&self.members);
-        out.x.clear();
-        out.x
-            .extend((0..m).map(|k| self.inner.dense_u_component(k, t).exp()));
+        // One pass over the dense output: the members' u, then Y0…Y2.
+        out.x.resize(m + 3, 0.0);
+        self.inner.dense_u(t, &mut out.x);
+        out.law = QuiescentLaw {
+            y: [out.x[m], out.x[m + 1], out.x[m + 2]],
+            epsilon: self.network.epsilon(),
+        };
+        out.x.truncate(m);
+        for v in out.x.iter_mut() {
+            *v = crate::fastexp::exp(*v);
+        }
         let [q0, q1, q2] = self.inner.system().quiescent;
         let [y0, y1, y2] = out.law.y;
         let e = out.law.epsilon;

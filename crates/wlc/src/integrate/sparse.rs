@@ -52,7 +52,7 @@ impl LawConstants {
 /// assert_eq!(s.x_of(0), s.law.x(2.5, 18.0));
 /// assert_eq!(s.winner(), 2);
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct SparseSample {
     /// Time (model units).
     pub t: f64,
@@ -66,6 +66,31 @@ pub struct SparseSample {
     pub sum: f64,
     /// The law's constants per neuron.
     pub constants: Arc<LawConstants>,
+}
+
+impl Clone for SparseSample {
+    fn clone(&self) -> Self {
+        Self {
+            t: self.t,
+            members: self.members.clone(),
+            x: self.x.clone(),
+            law: self.law,
+            sum: self.sum,
+            constants: Arc::clone(&self.constants),
+        }
+    }
+
+    /// Reuses `self`'s buffers (a learner copies one sample per observation).
+    fn clone_from(&mut self, source: &Self) {
+        self.t = source.t;
+        self.members.clone_from(&source.members);
+        self.x.clone_from(&source.x);
+        self.law = source.law;
+        self.sum = source.sum;
+        if !Arc::ptr_eq(&self.constants, &source.constants) {
+            self.constants = Arc::clone(&source.constants);
+        }
+    }
 }
 
 impl Default for SparseSample {
