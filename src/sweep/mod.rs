@@ -65,6 +65,20 @@ pub struct SweepRow {
 /// # Errors
 /// A teacher that does not cycle (reported, not skipped), or an integration failure.
 pub fn one_teacher(n: usize, seed: u64, opts: &SweepOptions) -> Result<SweepRow> {
+    one_teacher_with(n, seed, opts, false)
+}
+
+/// [`one_teacher`], with the teacher integrated on a second thread when `pipeline` (and on
+/// its active set): the same row, sooner when the sweep has fewer teachers left than cores.
+///
+/// # Errors
+/// As [`one_teacher`].
+pub fn one_teacher_with(
+    n: usize,
+    seed: u64,
+    opts: &SweepOptions,
+    pipeline: bool,
+) -> Result<SweepRow> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let pathway = Pathway::random_cycle(n, seed)?;
     let (lo, hi) = opts.alpha_range;
@@ -83,6 +97,7 @@ pub fn one_teacher(n: usize, seed: u64, opts: &SweepOptions) -> Result<SweepRow>
     let watch_opts = WatchOptions {
         dt: opts.dt,
         integration: opts.integration,
+        pipeline,
         ..Default::default()
     };
     let out = watch(
@@ -204,7 +219,7 @@ fn run_all(opts: &SweepOptions, jobs: Vec<(usize, u64)>) -> Result<Vec<SweepRow>
     let rows: Result<Vec<SweepRow>> = jobs
         .par_iter()
         .map(|&(n, seed)| {
-            let r = one_teacher(n, seed, opts);
+            let r = one_teacher_with(n, seed, opts, pipelined(jobs.len()));
             bar.inc(1);
             r
         })
@@ -304,6 +319,7 @@ pub fn run_to_file(
     let pending: Vec<&(usize, usize, u64)> =
         jobs.iter().filter(|j| !done.contains_key(&j.0)).collect();
     let bar = progress_bar(opts.progress, pending.len());
+    let pipeline = pipelined(pending.len());
     let failed = std::sync::atomic::AtomicBool::new(false);
     let results: Vec<Result<Option<(usize, SweepRow)>>> = pending
         .par_iter()
@@ -311,7 +327,7 @@ pub fn run_to_file(
             if interrupt.load(Ordering::Relaxed) || failed.load(Ordering::Relaxed) {
                 return Ok(None);
             }
-            let row = one_teacher(n, seed, opts).inspect_err(|_| {
+            let row = one_teacher_with(n, seed, opts, pipeline).inspect_err(|_| {
                 failed.store(true, Ordering::Relaxed);
             })?;
             let line = row_line(job, &row);
@@ -356,6 +372,12 @@ pub(crate) fn replace_file(path: &std::path::Path, text: &str) -> Result<()> {
     );
     engine::OutputDir::create(parent)?.write(&name, text.as_bytes())?;
     Ok(())
+}
+
+/// Teacher and learner on two threads when there are fewer teachers than threads to run
+/// them (a single large teacher); otherwise the teachers themselves fill the cores.
+fn pipelined(teachers: usize) -> bool {
+    teachers < rayon::current_num_threads()
 }
 
 fn progress_bar(show: bool, len: usize) -> ProgressBar {

@@ -36,6 +36,7 @@ pub mod own_network;
 pub mod plot;
 pub mod plugin;
 pub mod run;
+mod sparse_run;
 pub mod teacher;
 pub mod watch;
 

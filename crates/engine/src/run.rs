@@ -82,6 +82,7 @@ pub struct Run<'a> {
     observation: Observation,
     own_network: bool,
     sparse: bool,
+    pipeline: bool,
     slots: Vec<Slot<'a>>,
     observers: Vec<&'a mut dyn Observer>,
     last_index: Option<usize>,
@@ -99,6 +100,7 @@ impl<'a> Run<'a> {
             observation: Observation::exact(),
             own_network: true,
             sparse: false,
+            pipeline: false,
             slots: Vec::new(),
             observers: Vec::new(),
             last_index: None,
@@ -147,6 +149,14 @@ impl<'a> Run<'a> {
     /// ```
     pub fn sparse_observation(mut self, on: bool) -> Self {
         self.sparse = on;
+        self
+    }
+
+    /// With sparse observation in effect, integrate the teacher on a second thread, a few
+    /// hundred samples ahead of the learner (the same samples in the same order: the same
+    /// result). For one run on an otherwise idle machine; many runs in parallel gain nothing.
+    pub fn pipeline(mut self, on: bool) -> Self {
+        self.pipeline = on;
         self
     }
 
@@ -216,13 +226,26 @@ impl<'a> Run<'a> {
             (Some(l), true) => Some(OwnNetwork::new(l)?),
             _ => None,
         };
-        let sparse = self.sparse
+        if self.sparse
             && self.teacher.is_sparse()
             && self.observation.sd() == 0.0
             && self.slots.is_empty()
             && own.is_none()
-            && self.learner.is_some();
-        let mut sparse_sample = wlc::SparseSample::default();
+            && let Some(learner) = self.learner.take()
+        {
+            return crate::sparse_run::run(
+                crate::sparse_run::Parts {
+                    teacher: self.teacher,
+                    clock: self.clock,
+                    learner,
+                    observers: self.observers,
+                    stop_when: self.stop_when,
+                    interrupt: self.interrupt,
+                    pipeline: self.pipeline,
+                },
+                last,
+            );
+        }
         let scale = self.clock.seconds_per_unit();
         let mut x = vec![0.0; n];
         let mut seen = vec![0.0; n];
@@ -269,61 +292,51 @@ impl<'a> Run<'a> {
                 slot.backend.advance(input, 1.0 / slot.rate);
                 slot.next += 1;
             }
-            if sparse {
-                self.teacher.sparse_activity(t, &mut sparse_sample)?;
-                if let Some(learner) = self.learner.as_mut()
-                    && let Some(report) = learner.observe_sparse(&sparse_sample)?
-                {
+            self.teacher.activity(t_s, t, &mut x)?;
+            if let Some(learner) = self.learner.as_mut() {
+                self.observation.apply(&x, &mut seen);
+                if let Some(report) = learner.observe(t, &seen)? {
                     for o in self.observers.iter_mut() {
                         o.interval(&report, learner);
                     }
                 }
+                if let Some(o) = own.as_mut() {
+                    o.follow(t, learner.sigma(), learner.gamma())?;
+                    o.y_into(&mut y);
+                }
             } else {
-                self.teacher.activity(t_s, t, &mut x)?;
-                if let Some(learner) = self.learner.as_mut() {
-                    self.observation.apply(&x, &mut seen);
-                    if let Some(report) = learner.observe(t, &seen)? {
-                        for o in self.observers.iter_mut() {
-                            o.interval(&report, learner);
-                        }
-                    }
-                    if let Some(o) = own.as_mut() {
-                        o.follow(t, learner.sigma(), learner.gamma())?;
-                        o.y_into(&mut y);
-                    }
-                } else {
-                    seen.copy_from_slice(&x);
-                }
-                // Ticks that fall on this very instant see the observation's x and y.
-                for slot in self.slots.iter_mut() {
-                    while slot.next_s() <= t_s {
-                        let input = match slot.role {
-                            Role::Teacher => &x,
-                            Role::Learner => &y,
-                        };
-                        slot.backend.advance(input, 1.0 / slot.rate);
-                        slot.next += 1;
-                    }
-                }
-                if own.is_some() {
-                    let w = wlc::argmax(&y);
-                    if w != own_winner {
-                        learner_switches.push(Switch {
-                            t: t_s,
-                            from: own_winner,
-                            to: w,
-                        });
-                        own_winner = w;
-                    }
+                seen.copy_from_slice(&x);
+            }
+            // Ticks that fall on this very instant see the observation's x and y.
+            for slot in self.slots.iter_mut() {
+                while slot.next_s() <= t_s {
+                    let input = match slot.role {
+                        Role::Teacher => &x,
+                        Role::Learner => &y,
+                    };
+                    slot.backend.advance(input, 1.0 / slot.rate);
+                    slot.next += 1;
                 }
             }
+            if own.is_some() {
+                let w = wlc::argmax(&y);
+                if w != own_winner {
+                    learner_switches.push(Switch {
+                        t: t_s,
+                        from: own_winner,
+                        to: w,
+                    });
+                    own_winner = w;
+                }
+            }
+
             let sample = Sample {
                 index: k,
                 t_s,
                 t,
-                x: if sparse { &[] } else { &x },
-                observed: if sparse { &[] } else { &seen },
-                sparse: sparse.then_some(&sparse_sample),
+                x: &x,
+                observed: &seen,
+                sparse: None,
                 y: own.as_ref().map(|_| y.as_slice()),
                 learner: self.learner.as_ref(),
             };
@@ -347,9 +360,6 @@ impl<'a> Run<'a> {
                 break;
             }
             k += 1;
-        }
-        if let Some(l) = self.learner.as_mut() {
-            l.settle();
         }
         let outcome = Outcome {
             stop,

@@ -18,6 +18,7 @@ use wlc::Network;
 /// | `max_periods` | n + 40 | give up after this many teacher periods (by the learner's count) |
 /// | `gamma_tol` | 1e-3 | stop once max_j \|γ_j − α_j\| is below this with the right wiring |
 /// | `integration` | `Full` | how the teacher network is integrated ([`wlc::Integration`]); on the active set the learner observes it sparsely too ([`crate::Run::sparse_observation`]) |
+/// | `pipeline` | false | on the active set, integrate the teacher on a second thread ([`crate::Run::pipeline`]) |
 #[derive(Debug, Clone, PartialEq)]
 pub struct WatchOptions {
     /// Observation step.
@@ -28,6 +29,8 @@ pub struct WatchOptions {
     pub gamma_tol: f64,
     /// How the teacher is integrated.
     pub integration: wlc::Integration,
+    /// Teacher and learner on two threads (the same result).
+    pub pipeline: bool,
 }
 
 impl Default for WatchOptions {
@@ -37,6 +40,7 @@ impl Default for WatchOptions {
             max_periods: None,
             gamma_tol: 1e-3,
             integration: wlc::Integration::Full,
+            pipeline: false,
         }
     }
 }
@@ -139,6 +143,7 @@ pub fn watch(
     .learner(learner, Observation::exact())
     .own_network(false)
     .sparse_observation(sparse)
+    .pipeline(opts.pipeline)
     .observer(&mut margins)
     .stop_when(|l, s| {
         if l.intervals() > max_periods {

@@ -14,6 +14,12 @@ const NOT_LAZY: u32 = u32::MAX;
 const NEVER: u32 = u32::MAX;
 const IN_PREVIOUS: u8 = 1;
 const IN_CURRENT: u8 = 2;
+/// A member within this relative distance of its law value is treated as on the law: the
+/// teacher's own integration is no more accurate than that (its tolerance on `ln x` is
+/// 1e-10), and the learner's error from it is below `ON_LAW · (∫p + |∫G − Δx|)` per run,
+/// ~1e-14 in γ. It spares the exact steps of the far successors and of neurons that have
+/// settled since they switched off.
+const ON_LAW: f64 = 1e-10;
 
 /// Where each neuron sat in the members of the sample with index `stamp`.
 #[derive(Debug, Clone, Copy)]
@@ -132,13 +138,7 @@ impl SparseState {
         {
             r.add_time(h);
         }
-        collect_active(
-            &mut self.active,
-            &mut self.mark,
-            &cur.members,
-            &self.predecessor,
-        );
-        let before = self.sums_prev;
+        collect_active(&mut self.active, &mut self.mark, cur, &self.predecessor);
         let (slots_cur, slots_prev) = (
             &self.slots[k as usize % 2],
             &self.slots[(k as usize + 1) % 2],
@@ -162,7 +162,7 @@ impl SparseState {
                     &self.snapshots,
                     &self.coef[j],
                     j,
-                    &before,
+                    &self.sums_prev,
                     timing,
                     regression.as_deref_mut(),
                 );
@@ -247,12 +247,7 @@ impl SparseState {
         }
         self.active_prev.clear();
         if let Some(cur) = self.onsets.recent(0) {
-            collect_active(
-                &mut self.active,
-                &mut self.mark,
-                &cur.members,
-                &self.predecessor,
-            );
+            collect_active(&mut self.active, &mut self.mark, cur, &self.predecessor);
         }
         for &j in &self.active {
             self.mark[j] = IN_PREVIOUS;
@@ -294,16 +289,20 @@ impl SparseState {
     }
 }
 
-/// The edges touching a member (each member's own edge and the edge into it) into `active`,
-/// marked `IN_CURRENT`.
+/// The edges touching a member off the law (each member's own edge and the edge into it)
+/// into `active`, marked `IN_CURRENT`.
 fn collect_active(
     active: &mut Vec<usize>,
     mark: &mut [u8],
-    members: &[usize],
+    sample: &SparseSample,
     predecessor: &[usize],
 ) {
     active.clear();
-    for &i in members {
+    for (&i, &x) in sample.members.iter().zip(&sample.x) {
+        let law = sample.law_x(i);
+        if (x - law).abs() <= ON_LAW * law {
+            continue;
+        }
         for j in [i, predecessor[i]] {
             if mark[j] & IN_CURRENT == 0 {
                 mark[j] |= IN_CURRENT;
