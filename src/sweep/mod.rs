@@ -79,21 +79,14 @@ pub fn one_teacher_with(
     opts: &SweepOptions,
     pipeline: bool,
 ) -> Result<SweepRow> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let pathway = Pathway::random_cycle(n, seed)?;
-    let (lo, hi) = opts.alpha_range;
-    let alpha: Vec<f64> = (0..n).map(|_| rng.random_range(lo..hi)).collect();
-    let gamma0: Vec<f64> = (0..n)
-        .map(|_| rng.random_range(crate::config::GAMMA0_RANGE.0..crate::config::GAMMA0_RANGE.1))
-        .collect();
-    let teacher = Network::new(pathway, Couplings::teacher(alpha)?, opts.epsilon)?;
+    let drawn = draw_teacher(n, seed, opts)?;
     let measure = MeasureOptions {
         integration: opts.integration,
         ..MeasureOptions::default()
     };
-    let period = measure_durations(&teacher, &measure)?.period;
-    let first = rng.random_range(0..n);
-    let cfg = LearnerConfig::new(opts.epsilon, gamma0);
+    let period = measure_durations(&drawn.network, &measure)?.period;
+    let (teacher, first) = (drawn.network, drawn.first);
+    let cfg = LearnerConfig::new(opts.epsilon, drawn.gamma0);
     let watch_opts = WatchOptions {
         dt: opts.dt,
         integration: opts.integration,
@@ -116,6 +109,47 @@ pub fn one_teacher_with(
         kappa: out.kappa,
         max_true_residual: out.max_true_residual,
         min_false_residual: out.min_false_residual,
+    })
+}
+
+/// A sweep's random teacher and the learner's start, drawn from its seed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DrawnTeacher {
+    /// The teacher: a random cycle, α uniform in the sweep's range.
+    pub network: Network,
+    /// The learner's γ0, uniform in the configs' γ0 range.
+    pub gamma0: Vec<f64>,
+    /// The neuron the teacher starts on (0-based).
+    pub first: usize,
+}
+
+/// Draw teacher `seed` of size n as [`one_teacher`] does.
+///
+/// ```
+/// use mimic::sweep::{SweepOptions, draw_teacher};
+/// let opts = SweepOptions { sizes: vec![5], count: 1, seed: 0, alpha_range: (0.1, 0.9),
+///     epsilon: 1e-4, dt: 0.1, progress: false, integration: wlc::Integration::Auto };
+/// let t = draw_teacher(5, 42, &opts).unwrap();
+/// assert_eq!(t, draw_teacher(5, 42, &opts).unwrap());
+/// assert!(t.network.couplings().iter().all(|a| *a > 0.1 && *a < 0.9));
+/// ```
+///
+/// # Errors
+/// A size below 3.
+pub fn draw_teacher(n: usize, seed: u64, opts: &SweepOptions) -> Result<DrawnTeacher> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let pathway = Pathway::random_cycle(n, seed)?;
+    let (lo, hi) = opts.alpha_range;
+    let alpha: Vec<f64> = (0..n).map(|_| rng.random_range(lo..hi)).collect();
+    let gamma0: Vec<f64> = (0..n)
+        .map(|_| rng.random_range(crate::config::GAMMA0_RANGE.0..crate::config::GAMMA0_RANGE.1))
+        .collect();
+    let network = Network::new(pathway, Couplings::teacher(alpha)?, opts.epsilon)?;
+    let first = rng.random_range(0..n);
+    Ok(DrawnTeacher {
+        network,
+        gamma0,
+        first,
     })
 }
 

@@ -152,7 +152,7 @@ fn pipelined(
                     .try_recv()
                     .unwrap_or_else(|_| vec![SparseSample::default(); BATCH]);
                 let mut filled = 0;
-                while filled < BATCH && !last.is_some_and(|l| k > l) {
+                while filled < BATCH && last.is_none_or(|l| k <= l) {
                     if let Err(e) = teacher.sparse_activity(clock.model(k), &mut batch[filled]) {
                         let _ = full_tx.send(Err(e));
                         return;

@@ -60,21 +60,29 @@ pub struct WatchOutcome {
     pub max_true_residual: f64,
     /// Smallest residual of a rejected edge over all S1 iterations.
     pub min_false_residual: f64,
+    /// The edges found (0-based `(from, to)`) in each S1 iteration, in order.
+    pub found: Vec<Vec<(usize, usize)>>,
+    /// γ when the watch ended.
+    pub gamma: Vec<f64>,
 }
 
-/// The decision margins of S1: the largest residual accepted, the smallest rejected.
+/// The decision margins of S1: the largest residual accepted, the smallest rejected, and the
+/// edges found in each iteration.
 ///
 /// ```
 /// use engine::Margins;
 /// let m = Margins::default();
 /// assert_eq!((m.max_true, m.min_false), (0.0, f64::INFINITY));
+/// assert!(m.found.is_empty());
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Margins {
     /// Largest residual of an accepted edge.
     pub max_true: f64,
     /// Smallest residual of a rejected edge.
     pub min_false: f64,
+    /// The edges newly found in each S1 iteration.
+    pub found: Vec<Vec<(usize, usize)>>,
 }
 
 impl Default for Margins {
@@ -82,6 +90,7 @@ impl Default for Margins {
         Self {
             max_true: 0.0,
             min_false: f64::INFINITY,
+            found: Vec::new(),
         }
     }
 }
@@ -89,6 +98,7 @@ impl Default for Margins {
 impl Observer for Margins {
     fn interval(&mut self, r: &IterationReport, _: &Learner) {
         if matches!(r.phase, Phase::Rewiring { .. }) {
+            self.found.push(r.newly_found.clone());
             for (j, f) in r.fits.iter().enumerate() {
                 if r.wrong.iter().any(|e| e.0 == j) {
                     self.min_false = self.min_false.min(f.residual);
@@ -175,5 +185,7 @@ pub fn watch(
         kappa: learner.kappa(),
         max_true_residual: margins.max_true,
         min_false_residual: margins.min_false,
+        gamma: learner.gamma().to_vec(),
+        found: margins.found,
     })
 }

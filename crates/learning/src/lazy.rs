@@ -19,15 +19,19 @@
 //! (`P̄_k` the mid-step value, up to a factor `1 + dp_k²/24`). P and A are exact linear
 //! combinations of `ΔZ`. The run's `P` is at most ε² times its length (2e-4 over a whole
 //! 1000-neuron period at ε = 1e-4), so `e^{P̄}` is expanded to first order: the cross term
-//! `X = Σ da_k P̄_k` comes from three shared sums `C = Σ Δu Z̄_00` of the leading increments
-//! (`u0`, `u1`, `v00`, with which `da ≈ u0 + a_i u1 + 3 v00` and `p ≈ v00`, to O(ε)
-//! relative). The regression's trapezoid sums of `g = γ − shift` and `F = 1 − e^{−P}` need
-//! `γ_k` at every sample of the run: `γ_m + A − γ_m P + X − AP + γ_m P²/2`, with the
-//! second-order products from the shared sums of products of the leading `Z`.
+//! `X = Σ da_k P̄_k` comes from shared sums `C = Σ Δu Z̄` of the leading increments (`u0, u1,
+//! u2, v00, v01`, with which `da` and `p` are exact to O(ε²) relative). The regression's
+//! trapezoid sums of `g = γ − shift` and `F = 1 − e^{−P}` need `γ_k` at every sample of the
+//! run: `γ_m + A − γ_m P + X − AP + γ_m P²/2`, with the second-order products from the shared
+//! sums of products of the leading `Z`.
 //!
-//! Neglected: third order in the run's `(P, A)` and the O(ε) part of the second-order terms,
-//! about `P² A` and `ε·P·A` — below 1e-11 at n = 1000, ε = 1e-4 (tests compare with the
-//! sample-by-sample rule).
+//! Neglected: third order in the run's `(P, A)` and the O(ε²) part of the second-order terms,
+//! about `P² A`: 3e-12 in γ over a whole 1000-neuron period, against the sample-by-sample rule
+//! (the unit test below); on 20–60-neuron teachers the learner fed sparse samples matches the
+//! one fed full vectors to 3e-13 relative in γ (`tests/sparse.rs`).
+
+// Loops index several per-basis arrays at once by the basis number: clearer than zips.
+#![allow(clippy::needless_range_loop)]
 
 /// The nine step increments, in this order: `u0, u1, u2, v00, v01, v02, v11, v12, v22`.
 pub(crate) const BASIS: usize = 9;
