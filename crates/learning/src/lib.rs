@@ -18,7 +18,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod criterion;
-mod lazy;
+pub mod lazy;
 pub mod learner;
 pub mod period;
 pub mod rewiring;
