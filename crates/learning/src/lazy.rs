@@ -10,7 +10,7 @@
 //! - `v_rs = ∫_trap L_r L_s` (`r ≤ s`).
 //!
 //! Their running sums `Z` over the interval, and trapezoid sums of `Z` and of products of `Z`,
-//! are kept once for all edges ([`Sums`], O(1) per sample); a quiescent edge is brought up to
+//! are kept once for all edges (O(1) per sample); a quiescent edge is brought up to
 //! date from two snapshots of them, only when it becomes active again or the interval ends.
 //!
 //! # What is exact and what is expanded
