@@ -36,8 +36,8 @@ pub(crate) struct SparseState {
     n: usize,
     // Samples seen; the current one has index `samples − 1`.
     samples: u32,
-    // Member positions of the samples with even and odd index.
-    slots: [Vec<Slot>; 2],
+    // Member positions of the last four samples, by index mod 4.
+    slots: [Vec<Slot>; 4],
     sums: Sums,
     sums_prev: Sums,
     snapshots: Vec<Sums>,
@@ -54,6 +54,9 @@ pub(crate) struct SparseState {
     active: Vec<usize>,
     active_prev: Vec<usize>,
     mark: Vec<u8>,
+    // The members off the law at this sample and at the last one.
+    off_law: Vec<usize>,
+    off_law_prev: Vec<usize>,
     onsets: OnsetDetector<SparseSample>,
 }
 
@@ -66,7 +69,7 @@ impl SparseState {
         Self {
             n,
             samples: 0,
-            slots: [vec![slot; n], vec![slot; n]],
+            slots: std::array::from_fn(|_| vec![slot; n]),
             sums: Sums::default(),
             sums_prev: Sums::default(),
             snapshots: Vec::new(),
@@ -79,6 +82,8 @@ impl SparseState {
             active: Vec::new(),
             active_prev: Vec::new(),
             mark: vec![0; n],
+            off_law: Vec::new(),
+            off_law_prev: Vec::new(),
             onsets: OnsetDetector::with_margin(margin),
         }
     }
@@ -104,7 +109,7 @@ impl SparseState {
         let mut frame = self.onsets.spare_frame().unwrap_or_default();
         frame.clone_from(s);
         let onset = self.onsets.observe_frame(s.t, frame, s.winner());
-        let slots = &mut self.slots[k as usize % 2];
+        let slots = &mut self.slots[k as usize % 4];
         for (p, &i) in s.members.iter().enumerate() {
             slots[i] = Slot {
                 stamp: k,
@@ -138,10 +143,24 @@ impl SparseState {
         {
             r.add_time(h);
         }
-        collect_active(&mut self.active, &mut self.mark, cur, &self.predecessor);
+        // The members off the law decide the active edges; while they stay the same (hundreds
+        // of samples at a time), so do the edges.
+        std::mem::swap(&mut self.off_law, &mut self.off_law_prev);
+        off_law_members(cur, &mut self.off_law);
+        let same = self.off_law == self.off_law_prev;
+        if same {
+            self.active.clear();
+        } else {
+            collect_active(
+                &mut self.active,
+                &mut self.mark,
+                &self.off_law,
+                &self.predecessor,
+            );
+        }
         let (slots_cur, slots_prev) = (
-            &self.slots[k as usize % 2],
-            &self.slots[(k as usize + 1) % 2],
+            &self.slots[k as usize % 4],
+            &self.slots[(k as usize + 3) % 4],
         );
         let x_cur = |i: usize| activity(cur, slots_cur, k, i);
         let x_prev = |i: usize| activity(prev, slots_prev, k - 1, i);
@@ -181,6 +200,9 @@ impl SparseState {
                 r.add_edge(j, 0.5 * h, timing.gamma()[j], dp);
             }
         }
+        if same {
+            return onset;
+        }
         for e in 0..n_prev {
             let j = self.active_prev[e];
             if self.mark[j] & IN_CURRENT == 0 {
@@ -200,9 +222,13 @@ impl SparseState {
 
     /// Feed the noise floor the difference of this sample's neuron in rotation.
     pub(crate) fn observe_noise(&self, noise: &mut NoiseFloor) {
-        let held = (0..4).filter_map(|age| self.onsets.recent(age)).count();
+        let k = self.samples - 1;
+        let held = (k as usize + 1).min(4);
         noise.observe_held(self.n, held, |age, i| {
-            self.onsets.recent(age).map_or(0.0, |f| f.x_of(i))
+            let stamp = k - age as u32;
+            self.onsets.recent(age).map_or(0.0, |f| {
+                activity(f, &self.slots[stamp as usize % 4], stamp, i)
+            })
         });
     }
 
@@ -247,7 +273,13 @@ impl SparseState {
         }
         self.active_prev.clear();
         if let Some(cur) = self.onsets.recent(0) {
-            collect_active(&mut self.active, &mut self.mark, cur, &self.predecessor);
+            off_law_members(cur, &mut self.off_law);
+            collect_active(
+                &mut self.active,
+                &mut self.mark,
+                &self.off_law,
+                &self.predecessor,
+            );
         }
         for &j in &self.active {
             self.mark[j] = IN_PREVIOUS;
@@ -289,20 +321,27 @@ impl SparseState {
     }
 }
 
-/// The edges touching a member off the law (each member's own edge and the edge into it)
-/// into `active`, marked `IN_CURRENT`.
+/// The members of `sample` farther than [`ON_LAW`] from their law value into `out`.
+fn off_law_members(sample: &SparseSample, out: &mut Vec<usize>) {
+    out.clear();
+    for (&i, &x) in sample.members.iter().zip(&sample.x) {
+        let law = sample.law_x(i);
+        if (x - law).abs() > ON_LAW * law {
+            out.push(i);
+        }
+    }
+}
+
+/// The edges touching one of `members` (each one's own edge and the edge into it) into
+/// `active`, marked `IN_CURRENT`.
 fn collect_active(
     active: &mut Vec<usize>,
     mark: &mut [u8],
-    sample: &SparseSample,
+    members: &[usize],
     predecessor: &[usize],
 ) {
     active.clear();
-    for (&i, &x) in sample.members.iter().zip(&sample.x) {
-        let law = sample.law_x(i);
-        if (x - law).abs() <= ON_LAW * law {
-            continue;
-        }
+    for &i in members {
         for j in [i, predecessor[i]] {
             if mark[j] & IN_CURRENT == 0 {
                 mark[j] |= IN_CURRENT;
