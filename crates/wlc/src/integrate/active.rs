@@ -122,6 +122,29 @@ pub struct QuiescentLaw {
 }
 
 impl QuiescentLaw {
+    /// `ln x_i` of a quiescent neuron with constants `(a_i, b_i)`, given `ln_base = ln(ε Y0)`:
+    /// `ln_base + ln(1 + z)` with `z = ε (a Y1 + ε b Y2) / Y0`, by its series while `|z| <
+    /// 1e-3` (error below `z⁵/5`, 2e-16).
+    ///
+    /// ```
+    /// let law = wlc::QuiescentLaw { y: [1.2, 0.9, 1.1], epsilon: 1e-4 };
+    /// let direct = law.x(2.5, 20.0).ln();
+    /// let fast = law.ln_x(2.5, 20.0, (1e-4f64 * 1.2).ln());
+    /// assert!((direct - fast).abs() < 1e-15 * direct.abs());
+    /// ```
+    #[inline]
+    pub fn ln_x(&self, a: f64, b: f64, ln_base: f64) -> f64 {
+        let [y0, y1, y2] = self.y;
+        let e = self.epsilon;
+        let z = e * (a * y1 + e * b * y2) / y0;
+        let ln1p = if z.abs() < 1e-3 {
+            z * (1.0 - z * (0.5 - z * (1.0 / 3.0 - 0.25 * z)))
+        } else {
+            z.ln_1p()
+        };
+        ln_base + ln1p
+    }
+
     /// `x_i` of a quiescent neuron with constants `(a_i, b_i)`.
     #[inline(always)]
     pub fn x(&self, a: f64, b: f64) -> f64 {
@@ -492,7 +515,8 @@ impl ActiveSetSolver {
                     (0, f64::NEG_INFINITY),
                     |best, c| if c.1 > best.1 { c } else { best },
                 );
-        if u_leader.exp() < 0.1 || law.y[0] > 1e3 {
+        // The leader below 0.1 (compared in u = ln x: no exp per step).
+        if u_leader < -std::f64::consts::LN_10 || law.y[0] > 1e3 {
             if m < n {
                 let everyone: Vec<usize> = (0..n).collect();
                 self.wanted.iter_mut().for_each(|w| *w = true);
@@ -517,10 +541,14 @@ impl ActiveSetSolver {
             changed |= self.slot[i] == QUIESCENT;
         }
         // A member outside the window stays until it and its predecessor follow the law.
+        // ln of the law's x without a logarithm per neuron: ln(εY0) once, then ln(1 + z)
+        // for the small z = ε(a Y1 + ε b Y2)/Y0.
+        let ln_base = (law.epsilon * law.y[0]).ln();
         let off_law = |i: usize| match self.slot[i] {
             QUIESCENT => false,
             s => {
-                (u[s] - law.x(self.constants.a[i], self.constants.b[i]).ln()).abs() >= self.release
+                let (a, b) = (self.constants.a[i], self.constants.b[i]);
+                (u[s] - law.ln_x(a, b, ln_base)).abs() >= self.release
             }
         };
         for &i in &self.members {
