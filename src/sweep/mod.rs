@@ -71,6 +71,13 @@ pub fn one_teacher(n: usize, seed: u64, opts: &SweepOptions) -> Result<SweepRow>
 /// [`one_teacher`], with the teacher integrated on a second thread when `pipeline` (and on
 /// its active set): the same row, sooner when the sweep has fewer teachers left than cores.
 ///
+/// ```
+/// use mimic::sweep::{SweepOptions, one_teacher, one_teacher_with};
+/// let opts = SweepOptions { sizes: vec![20], count: 1, seed: 0, alpha_range: (0.1, 0.9),
+///     epsilon: 1e-4, dt: 0.1, progress: false, integration: wlc::Integration::ActiveSet };
+/// assert_eq!(one_teacher(20, 3, &opts).unwrap(), one_teacher_with(20, 3, &opts, true).unwrap());
+/// ```
+///
 /// # Errors
 /// As [`one_teacher`].
 pub fn one_teacher_with(

@@ -155,6 +155,30 @@ impl<'a> Run<'a> {
     /// With sparse observation in effect, integrate the teacher on a second thread, a few
     /// hundred samples ahead of the learner (the same samples in the same order: the same
     /// result). For one run on an otherwise idle machine; many runs in parallel gain nothing.
+    ///
+    /// ```
+    /// use engine::{Clock, Observation, Run, TeacherSource};
+    /// use learning::{Learner, LearnerConfig};
+    /// use wlc::{Couplings, Integration, Network, Pathway, initial_state};
+    /// let n = 40;
+    /// let net = Network::new(Pathway::ascending(n).unwrap(),
+    ///     Couplings::teacher(vec![0.5; n]).unwrap(), 1e-4).unwrap();
+    /// let run = |pipeline| {
+    ///     let teacher = TeacherSource::network_with(net.clone(), &initial_state(n, 0, 1e-4),
+    ///         Integration::ActiveSet).unwrap();
+    ///     Run::new(teacher, Clock::steps(0.1))
+    ///         .learner(Learner::new(LearnerConfig::new(1e-4, vec![0.4; n])).unwrap(), Observation::exact())
+    ///         .own_network(false)
+    ///         .sparse_observation(true)
+    ///         .pipeline(pipeline)
+    ///         .samples(5_000)
+    ///         .run()
+    ///         .unwrap()
+    /// };
+    /// let (one, two) = (run(false), run(true));
+    /// assert_eq!(one.samples, two.samples);
+    /// assert_eq!(one.learner.unwrap().gamma(), two.learner.unwrap().gamma());
+    /// ```
     pub fn pipeline(mut self, on: bool) -> Self {
         self.pipeline = on;
         self

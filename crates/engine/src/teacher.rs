@@ -147,6 +147,16 @@ impl TeacherSource {
 
     /// True for a network integrated on its active set: [`TeacherSource::sparse_activity`]
     /// works.
+    ///
+    /// ```
+    /// use engine::TeacherSource;
+    /// use wlc::{Couplings, Integration, Network, Pathway, initial_state};
+    /// let net = Network::new(Pathway::ascending(40).unwrap(),
+    ///     Couplings::teacher(vec![0.5; 40]).unwrap(), 1e-4).unwrap();
+    /// let x0 = initial_state(40, 0, 1e-4);
+    /// assert!(TeacherSource::network_with(net.clone(), &x0, Integration::Auto).unwrap().is_sparse());
+    /// assert!(!TeacherSource::network(net, &x0).unwrap().is_sparse());
+    /// ```
     pub fn is_sparse(&self) -> bool {
         matches!(self, Self::Network(nt) if nt.solver.integration() == Integration::ActiveSet)
     }

@@ -248,6 +248,12 @@ impl Learner {
 
     /// Bring every entry of [`Learner::gamma`] up to date (after active-set samples; a no-op
     /// otherwise). O(n).
+    ///
+    /// ```
+    /// let mut l = learning::Learner::new(learning::LearnerConfig::new(1e-4, vec![0.3, 0.5, 0.7])).unwrap();
+    /// l.settle();
+    /// assert_eq!(l.gamma(), &[0.3, 0.5, 0.7]);
+    /// ```
     pub fn settle(&mut self) {
         if let Some(s) = self.sparse.as_mut() {
             let regression = (self.phase != Phase::Warmup).then_some(&mut self.regression);

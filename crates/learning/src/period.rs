@@ -99,6 +99,14 @@ impl<F: Frame> OnsetDetector<F> {
     }
 
     /// The frame seen `age` samples ago (0: the last one), while the history holds it.
+    ///
+    /// ```
+    /// let mut d = learning::OnsetDetector::new(0.05);
+    /// d.observe(0.0, &[0.9, 0.1]);
+    /// d.observe(0.1, &[0.8, 0.2]);
+    /// assert_eq!(d.recent(1), Some(&vec![0.9, 0.1]));
+    /// assert_eq!(d.recent(2), None);
+    /// ```
     pub fn recent(&self, age: usize) -> Option<&F> {
         let len = self.history.len();
         (age < len).then(|| &self.history[len - 1 - age].1)
@@ -106,6 +114,11 @@ impl<F: Frame> OnsetDetector<F> {
 
     /// The buffer the next frame may be written into: the oldest one once the history is
     /// full (no allocation per sample).
+    ///
+    /// ```
+    /// let mut d = learning::OnsetDetector::new(0.05);
+    /// assert!(d.spare_frame().is_none()); // nothing to recycle yet
+    /// ```
     pub fn spare_frame(&mut self) -> Option<F> {
         (self.history.len() == HISTORY)
             .then(|| self.history.pop_front().map(|(_, f)| f))
@@ -114,6 +127,13 @@ impl<F: Frame> OnsetDetector<F> {
 
     /// Feed the sample `frame` at `t` whose most active neuron is `best`; returns the onset
     /// confirmed by it, if any.
+    ///
+    /// ```
+    /// let mut d = learning::OnsetDetector::<Vec<f64>>::with_margin(0.05);
+    /// assert!(d.observe_frame(0.0, vec![0.9, 0.1], 0).is_none());
+    /// let on = d.observe_frame(1.0, vec![0.1, 0.9], 1).unwrap();
+    /// assert!((on.t - 0.5).abs() < 1e-12);
+    /// ```
     pub fn observe_frame(&mut self, t: f64, frame: F, best: usize) -> Option<Onset> {
         if self.history.len() == HISTORY {
             self.history.pop_front();
