@@ -369,18 +369,13 @@ impl<'a> Run<'a> {
             }
             processed += 1;
             t_end_s = t_s;
-            if let (Some(f), Some(l)) = (self.stop_when.as_mut(), self.learner.as_ref())
-                && let Some(reason) = f(l, &sample)
-            {
+            if let Some(reason) = stop_reason(
+                &mut self.stop_when,
+                self.interrupt.as_ref(),
+                self.learner.as_ref(),
+                &sample,
+            ) {
                 stop = reason;
-                break;
-            }
-            if self
-                .interrupt
-                .as_ref()
-                .is_some_and(|f| f.load(Ordering::Relaxed))
-            {
-                stop = StopReason::Interrupted;
                 break;
             }
             k += 1;
@@ -401,6 +396,24 @@ impl<'a> Run<'a> {
         }
         Ok(outcome)
     }
+}
+
+/// Why the run ends with `sample`, if it does: the stop test (asked when there is a learner),
+/// then the interrupt flag.
+pub(crate) fn stop_reason(
+    stop_when: &mut Option<StopWhen<'_>>,
+    interrupt: Option<&Arc<AtomicBool>>,
+    learner: Option<&Learner>,
+    sample: &Sample<'_>,
+) -> Option<StopReason> {
+    if let (Some(f), Some(l)) = (stop_when.as_mut(), learner)
+        && let Some(reason) = f(l, sample)
+    {
+        return Some(reason);
+    }
+    interrupt
+        .is_some_and(|f| f.load(Ordering::Relaxed))
+        .then_some(StopReason::Interrupted)
 }
 
 /// The backend whose next tick comes first and lies strictly before `t_s`.

@@ -9,7 +9,7 @@ use crate::run::StopWhen;
 use crate::teacher::TeacherSource;
 use learning::Learner;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::sync::mpsc;
 use wlc::SparseSample;
 
@@ -62,16 +62,12 @@ impl Consumer<'_> {
         }
         self.processed += 1;
         self.t_end_s = t_s;
-        if let Some(f) = self.stop_when.as_mut()
-            && let Some(reason) = f(&self.learner, &sample)
-        {
-            return Ok(Some(reason));
-        }
-        let interrupted = self
-            .interrupt
-            .as_ref()
-            .is_some_and(|f| f.load(Ordering::Relaxed));
-        Ok(interrupted.then_some(StopReason::Interrupted))
+        Ok(crate::run::stop_reason(
+            &mut self.stop_when,
+            self.interrupt.as_ref(),
+            Some(&self.learner),
+            &sample,
+        ))
     }
 }
 

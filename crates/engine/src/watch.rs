@@ -145,14 +145,14 @@ pub fn watch(
     // An edge last seen outside the tolerance: checked first, so that the test is O(1) per
     // sample until it comes within; only then are the others scanned for the next one.
     let mut witness = 0usize;
-    let sparse = opts.integration.resolve(teacher.epsilon(), n) == wlc::Integration::ActiveSet;
     let outcome = Run::new(
         TeacherSource::network_with(teacher.clone(), x0, opts.integration)?.untracked(),
         Clock::steps(opts.dt),
     )
     .learner(learner, Observation::exact())
     .own_network(false)
-    .sparse_observation(sparse)
+    // Takes effect only when the teacher runs on its active set.
+    .sparse_observation(true)
     .pipeline(opts.pipeline)
     .observer(&mut margins)
     .stop_when(|l, s| {

@@ -315,13 +315,9 @@ impl NoiseFloor {
         newest.clear();
         newest.extend_from_slice(x);
         self.history.push(newest);
-        if self.history.len() == 4 {
-            let i = self.next % x.len();
-            self.next += 1;
-            let h = &self.history;
-            let d3 = h[3][i] - 3.0 * h[2][i] + 3.0 * h[1][i] - h[0][i];
-            self.values.push(d3.abs());
-        }
+        let history = std::mem::take(&mut self.history);
+        self.observe_held(x.len(), history.len(), |age, i| history[3 - age][i]);
+        self.history = history;
     }
 
     /// Feed one sample of n neurons held elsewhere: `x(age, i)` is neuron i's activity `age`

@@ -206,10 +206,7 @@ impl SparseState {
         for e in 0..n_prev {
             let j = self.active_prev[e];
             if self.mark[j] & IN_CURRENT == 0 {
-                self.lazy[j] = *self.snapshot_now.get_or_insert_with(|| {
-                    self.snapshots.push(self.sums);
-                    (self.snapshots.len() - 1) as u32
-                });
+                self.lazy[j] = self.snapshot();
             }
             self.mark[j] &= !IN_PREVIOUS;
         }
