@@ -8,14 +8,15 @@ pub use rows::{HEADER, merge, parse_row, read_rows, row_line};
 pub use shard::Shard;
 
 use crate::error::{MimicError, Result};
-use engine::{WatchOptions, watch};
+use engine::{TeacherSource, WatchOptions, watch, watch_source};
 use indicatif::{ProgressBar, ProgressStyle};
 use learning::LearnerConfig;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use wlc::{
-    Couplings, Integration, MeasureOptions, Network, Pathway, initial_state, measure_durations,
+    Couplings, Integration, MeasureOptions, Network, NetworkSolver, Pathway, PeriodicSolver,
+    Tolerances, initial_state, measure_durations,
 };
 
 /// Settings of a sweep.
@@ -87,12 +88,8 @@ pub fn one_teacher_with(
     pipeline: bool,
 ) -> Result<SweepRow> {
     let drawn = draw_teacher(n, seed, opts)?;
-    let measure = MeasureOptions {
-        integration: opts.integration,
-        ..MeasureOptions::default()
-    };
-    let period = measure_durations(&drawn.network, &measure)?.period;
     let (teacher, first) = (drawn.network, drawn.first);
+    let x0 = initial_state(n, first, opts.epsilon);
     let cfg = LearnerConfig::new(opts.epsilon, drawn.gamma0);
     let watch_opts = WatchOptions {
         dt: opts.dt,
@@ -100,13 +97,20 @@ pub fn one_teacher_with(
         pipeline,
         ..Default::default()
     };
-    let out = watch(
-        &teacher,
-        &initial_state(n, first, opts.epsilon),
-        cfg,
-        period,
-        &watch_opts,
-    )?;
+    // The fast path measures the period on the teacher it then plays back (one integration
+    // of about two periods in all); `--integration full` is the reference: a period measured
+    // apart, and every period integrated.
+    let played = match opts.integration {
+        Integration::Full => None,
+        integration => TeacherSource::closed_cycle(teacher.clone(), &x0, integration)?,
+    };
+    let out = match played {
+        Some((source, period)) => watch_source(source, &teacher, cfg, period, &watch_opts)?,
+        None => {
+            let period = teacher_period(&teacher, &x0, opts.integration)?;
+            watch(&teacher, &x0, cfg, period, &watch_opts)?
+        }
+    };
     Ok(SweepRow {
         n,
         seed,
@@ -117,6 +121,22 @@ pub fn one_teacher_with(
         max_true_residual: out.max_true_residual,
         min_false_residual: out.min_false_residual,
     })
+}
+
+/// The period of `teacher`'s limit cycle, from the start the learner watches it from: the
+/// first period that closes on itself ([`wlc::PeriodicSolver::close`]), about 1.5 periods of
+/// integration; [`measure_durations`] for a network that does not close one.
+fn teacher_period(teacher: &Network, x0: &[f64], integration: Integration) -> Result<f64> {
+    let live = NetworkSolver::new(teacher.clone(), 0.0, x0, Tolerances::default(), integration)?;
+    if let Some(period) = PeriodicSolver::new(live).close()? {
+        return Ok(period);
+    }
+    let measure = MeasureOptions {
+        integration,
+        x0: Some(x0.to_vec()),
+        ..MeasureOptions::default()
+    };
+    Ok(measure_durations(teacher, &measure)?.period)
 }
 
 /// A sweep's random teacher and the learner's start, drawn from its seed.

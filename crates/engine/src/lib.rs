@@ -48,4 +48,4 @@ pub use output::{CsvWriter, OutputDir, WriteError, csv};
 pub use own_network::OwnNetwork;
 pub use run::{Role, Run, StopWhen, perform};
 pub use teacher::{NetworkTeacher, RecordedActivity, TeacherSource};
-pub use watch::{Margins, WatchOptions, WatchOutcome, watch};
+pub use watch::{Margins, WatchOptions, WatchOutcome, watch, watch_source};

@@ -1,7 +1,8 @@
 //! What the learner watches: a simulated teacher network, or an activity recorded elsewhere.
 
 use wlc::{
-    ActivityTrace, Integration, Network, NetworkSolver, Result, Switch, SwitchTracker, Tolerances,
+    ActivityTrace, Integration, Network, NetworkSolver, PeriodicSolver, Result, Switch,
+    SwitchTracker, Tolerances,
 };
 
 /// The teacher of a run.
@@ -27,7 +28,7 @@ pub enum TeacherSource {
 /// A simulated teacher.
 #[derive(Debug, Clone)]
 pub struct NetworkTeacher {
-    solver: NetworkSolver,
+    solver: PeriodicSolver,
     tracker: Option<SwitchTracker>,
     switches: Vec<Switch>,
     first_winner: usize,
@@ -83,7 +84,13 @@ impl TeacherSource {
     /// An initial state the integrator cannot take.
     pub fn network_with(network: Network, x0: &[f64], integration: Integration) -> Result<Self> {
         Ok(Self::Network(Box::new(NetworkTeacher {
-            solver: NetworkSolver::new(network, 0.0, x0, Tolerances::default(), integration)?,
+            solver: PeriodicSolver::integrated(NetworkSolver::new(
+                network,
+                0.0,
+                x0,
+                Tolerances::default(),
+                integration,
+            )?),
             tracker: Some(SwitchTracker::new(x0)),
             switches: Vec::new(),
             first_winner: wlc::argmax(x0),
@@ -99,6 +106,81 @@ impl TeacherSource {
             }
             other => other,
         }
+    }
+
+    /// The same network integrated until it has closed one period of its limit cycle, and
+    /// that period played back from then on ([`wlc::PeriodicSolver`]): the teacher's cost
+    /// stops growing with the length of the run. A recording is returned as it is.
+    ///
+    /// ```
+    /// use engine::TeacherSource;
+    /// use wlc::{Couplings, Network, Pathway, initial_state};
+    /// let net = Network::new(Pathway::from_order(&[1, 3, 2]).unwrap(),
+    ///     Couplings::teacher(vec![0.2, 0.6, 0.8]).unwrap(), 1e-4).unwrap();
+    /// let x0 = initial_state(3, 0, 1e-4);
+    /// let mut played = TeacherSource::network(net.clone(), &x0).unwrap().replaying();
+    /// let mut integrated = TeacherSource::network(net, &x0).unwrap();
+    /// let (mut a, mut b) = ([0.0f64; 3], [0.0f64; 3]);
+    /// played.activity(0.0, 900.0, &mut a).unwrap();
+    /// integrated.activity(0.0, 900.0, &mut b).unwrap();
+    /// assert!(a.iter().zip(&b).all(|(p, q)| ((p - q) / q).abs() < 1e-6));
+    /// ```
+    pub fn replaying(self) -> Self {
+        match self {
+            Self::Network(mut t) => {
+                let live = t.solver.into_live();
+                t.solver = PeriodicSolver::new(live);
+                Self::Network(t)
+            }
+            other => other,
+        }
+    }
+
+    /// A network integrated from `x0` until it has closed one period, then rewound to t = 0
+    /// ([`wlc::PeriodicSolver::with_history`]): the source, untracked, and the period. It
+    /// plays back what was integrated, then the recorded period for ever, so measuring the
+    /// period costs no integration on top of watching. `None` for a network that closes no
+    /// period (it would have to be integrated live).
+    ///
+    /// ```
+    /// use engine::TeacherSource;
+    /// use wlc::{Couplings, Integration, Network, Pathway, initial_state};
+    /// let net = Network::new(Pathway::from_order(&[1, 3, 2]).unwrap(),
+    ///     Couplings::teacher(vec![0.2, 0.6, 0.8]).unwrap(), 1e-4).unwrap();
+    /// let x0 = initial_state(3, 0, 1e-4);
+    /// let (mut played, period) = TeacherSource::closed_cycle(net.clone(), &x0, Integration::Full)
+    ///     .unwrap().unwrap();
+    /// assert!(period > 10.0);
+    /// let mut integrated = TeacherSource::network(net, &x0).unwrap();
+    /// let (mut a, mut b) = ([0.0f64; 3], [0.0f64; 3]);
+    /// played.activity(0.0, 0.5, &mut a).unwrap();
+    /// integrated.activity(0.0, 0.5, &mut b).unwrap();
+    /// assert_eq!(a, b);
+    /// ```
+    ///
+    /// # Errors
+    /// An initial state the integrator cannot take, or an integrator failure.
+    pub fn closed_cycle(
+        network: Network,
+        x0: &[f64],
+        integration: Integration,
+    ) -> Result<Option<(Self, f64)>> {
+        let live = NetworkSolver::new(network, 0.0, x0, Tolerances::default(), integration)?;
+        let mut solver = PeriodicSolver::with_history(live);
+        let Some(period) = solver.close()? else {
+            return Ok(None);
+        };
+        let rewound = solver.rewind();
+        debug_assert!(rewound, "a closed period with history rewinds");
+        Ok(Some((
+            Self::Network(Box::new(NetworkTeacher {
+                solver,
+                tracker: None,
+                switches: Vec::new(),
+                first_winner: wlc::argmax(x0),
+            })),
+            period,
+        )))
     }
 
     /// A recorded activity of `rate_hz` frames per second.

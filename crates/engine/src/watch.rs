@@ -19,6 +19,7 @@ use wlc::Network;
 /// | `gamma_tol` | 1e-3 | stop once max_j \|γ_j − α_j\| is below this with the right wiring |
 /// | `integration` | `Full` | how the teacher network is integrated ([`wlc::Integration`]); on the active set the learner observes it sparsely too ([`crate::Run::sparse_observation`]) |
 /// | `pipeline` | false | on the active set, integrate the teacher on a second thread ([`crate::Run::pipeline`]) |
+/// | `replay` | false | integrate the teacher until it closes a period, then play that period back ([`TeacherSource::replaying`]) |
 #[derive(Debug, Clone, PartialEq)]
 pub struct WatchOptions {
     /// Observation step.
@@ -31,6 +32,8 @@ pub struct WatchOptions {
     pub integration: wlc::Integration,
     /// Teacher and learner on two threads (the same result).
     pub pipeline: bool,
+    /// Play the teacher's limit cycle back once it has closed a period.
+    pub replay: bool,
 }
 
 impl Default for WatchOptions {
@@ -41,6 +44,7 @@ impl Default for WatchOptions {
             gamma_tol: 1e-3,
             integration: wlc::Integration::Full,
             pipeline: false,
+            replay: false,
         }
     }
 }
@@ -135,6 +139,44 @@ pub fn watch(
     period: f64,
     opts: &WatchOptions,
 ) -> Result<WatchOutcome> {
+    let mut source =
+        TeacherSource::network_with(teacher.clone(), x0, opts.integration)?.untracked();
+    if opts.replay {
+        source = source.replaying();
+    }
+    watch_source(source, teacher, config, period, opts)
+}
+
+/// [`watch`] of a teacher source built by the caller (e.g. [`TeacherSource::closed_cycle`],
+/// which measured the period on the way) that plays `teacher`; `opts.integration` and
+/// `opts.replay` are the source's business then.
+///
+/// ```
+/// use engine::{watch, watch_source, TeacherSource, WatchOptions};
+/// use learning::LearnerConfig;
+/// use wlc::{Couplings, Integration, Network, Pathway, initial_state};
+/// let teacher = Network::new(Pathway::from_order(&[1, 4, 2, 3]).unwrap(),
+///     Couplings::teacher(vec![0.3, 0.5, 0.7, 0.4]).unwrap(), 1e-4).unwrap();
+/// let x0 = initial_state(4, 0, 1e-4);
+/// let cfg = LearnerConfig::new(1e-4, vec![0.9, 1.2, 0.2, 0.6]);
+/// let (source, period) = TeacherSource::closed_cycle(teacher.clone(), &x0, Integration::Full)
+///     .unwrap().unwrap();
+/// let opts = WatchOptions::default();
+/// let played = watch_source(source, &teacher, cfg.clone(), period, &opts).unwrap();
+/// let integrated = watch(&teacher, &x0, cfg, period, &opts).unwrap();
+/// assert_eq!(played.iterations, integrated.iterations);
+/// assert!(played.gamma.iter().zip(&integrated.gamma).all(|(a, b)| (a - b).abs() < 1e-8));
+/// ```
+///
+/// # Errors
+/// Integration failures.
+pub fn watch_source(
+    source: TeacherSource,
+    teacher: &Network,
+    config: LearnerConfig,
+    period: f64,
+    opts: &WatchOptions,
+) -> Result<WatchOutcome> {
     let n = teacher.len();
     let alpha = teacher.couplings().to_vec();
     let truth = teacher.pathway().successors().to_vec();
@@ -145,38 +187,35 @@ pub fn watch(
     // An edge last seen outside the tolerance: checked first, so that the test is O(1) per
     // sample until it comes within; only then are the others scanned for the next one.
     let mut witness = 0usize;
-    let outcome = Run::new(
-        TeacherSource::network_with(teacher.clone(), x0, opts.integration)?.untracked(),
-        Clock::steps(opts.dt),
-    )
-    .learner(learner, Observation::exact())
-    .own_network(false)
-    // Takes effect only when the teacher runs on its active set.
-    .sparse_observation(true)
-    .pipeline(opts.pipeline)
-    .observer(&mut margins)
-    .stop_when(|l, s| {
-        if l.intervals() > max_periods {
-            return Some(StopReason::PeriodsDone);
-        }
-        if matches!(l.phase(), Phase::Tuning | Phase::Converged) {
-            let within = |j: usize| (l.gamma_of(j) - alpha[j]).abs() < opts.gamma_tol;
-            let outside = if within(witness) {
-                (1..n).map(|k| (witness + k) % n).find(|&j| !within(j))
-            } else {
-                Some(witness)
-            };
-            match outside {
-                Some(j) => witness = j,
-                None => {
-                    periods_to_tol = Some(s.t / period);
-                    return Some(StopReason::Converged);
+    let outcome = Run::new(source, Clock::steps(opts.dt))
+        .learner(learner, Observation::exact())
+        .own_network(false)
+        // Takes effect only when the teacher runs on its active set.
+        .sparse_observation(true)
+        .pipeline(opts.pipeline)
+        .observer(&mut margins)
+        .stop_when(|l, s| {
+            if l.intervals() > max_periods {
+                return Some(StopReason::PeriodsDone);
+            }
+            if matches!(l.phase(), Phase::Tuning | Phase::Converged) {
+                let within = |j: usize| (l.gamma_of(j) - alpha[j]).abs() < opts.gamma_tol;
+                let outside = if within(witness) {
+                    (1..n).map(|k| (witness + k) % n).find(|&j| !within(j))
+                } else {
+                    Some(witness)
+                };
+                match outside {
+                    Some(j) => witness = j,
+                    None => {
+                        periods_to_tol = Some(s.t / period);
+                        return Some(StopReason::Converged);
+                    }
                 }
             }
-        }
-        (s.t > (max_periods as f64 + 2.0) * period).then_some(StopReason::PeriodsDone)
-    })
-    .run()?;
+            (s.t > (max_periods as f64 + 2.0) * period).then_some(StopReason::PeriodsDone)
+        })
+        .run()?;
     let learner = outcome.learner.expect("the run had a learner");
     Ok(WatchOutcome {
         iterations: learner.iterations(),

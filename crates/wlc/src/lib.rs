@@ -46,8 +46,8 @@ pub use durations::{
 };
 pub use error::{Result, WlcError};
 pub use integrate::{
-    ActiveSetSolver, Integration, LawConstants, Method, NetworkSolver, QuiescentLaw, Solver,
-    SparseSample, Stats, Tolerances,
+    ActiveSetSolver, Integration, LawConstants, Method, NetworkSolver, PeriodicSolver,
+    QuiescentLaw, RecordedCycle, Solver, SparseSample, Stats, Tolerances,
 };
 pub use motifs::{ActivityTrace, DynMotifs, Motifs, ReadActivity, WinnerLog, check_backend};
 pub use network::{Couplings, DenseNetwork, LogSystem, Network};

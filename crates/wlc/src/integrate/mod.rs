@@ -91,6 +91,7 @@ pub struct Stats {
 }
 
 mod active;
+mod cycle;
 mod dop853;
 mod dopri5;
 mod either;
@@ -98,6 +99,7 @@ mod kernels;
 mod sparse;
 
 pub use active::{ActiveSetSolver, Integration, QuiescentLaw};
+pub use cycle::{PeriodicSolver, RecordedCycle};
 pub use either::NetworkSolver;
 pub use sparse::{LawConstants, SparseSample};
 
@@ -753,6 +755,23 @@ impl<S: LogSystem> Solver<S> {
         }
     }
 
+    /// `(t_prev, h)` of the last accepted step, as its dense output reads them.
+    pub(crate) fn last_step(&self) -> (f64, f64) {
+        (self.t_prev, self.h_prev)
+    }
+
+    /// Append the dense output of the last step to `out`, coefficient vector by coefficient
+    /// vector (`terms × dim` numbers), building it first if needed; the number of terms.
+    /// [`evaluate_block`] evaluates it as [`Solver::dense_u`] does. The last step must exist.
+    pub(crate) fn copy_dense(&self, out: &mut Vec<f64>) -> usize {
+        self.ensure_dense();
+        let dense = self.dense.borrow();
+        for c in &dense.coefficients {
+            out.extend_from_slice(c);
+        }
+        dense.coefficients.len()
+    }
+
     /// Integrate to `t` if needed and write `x(t)` into `out`; `t` must not lie before the
     /// start of the last step. The way to sample a trajectory at a fixed rate.
     ///
@@ -807,6 +826,38 @@ fn evaluate_all(c: &[Vec<f64>], s: f64, out: &mut [f64]) {
     for (o, &c0) in out.iter_mut().zip(&c[0][..n]) {
         *o = c0 + s * *o;
     }
+}
+
+/// [`evaluate_all`] on coefficients stored as one block of `out.len()`-long vectors
+/// ([`Solver::copy_dense`]): the same operations in the same order, the same bits.
+#[inline(always)]
+pub(crate) fn evaluate_block(block: &[f64], s: f64, out: &mut [f64]) {
+    let s1 = 1.0 - s;
+    let n = out.len();
+    let m = block.len() / n;
+    let term = |j: usize| &block[j * n..(j + 1) * n];
+    out.copy_from_slice(term(m - 1));
+    for j in (1..m - 1).rev() {
+        let factor = if j % 2 == 1 { s1 } else { s };
+        for (o, &cj) in out.iter_mut().zip(term(j)) {
+            *o = cj + factor * *o;
+        }
+    }
+    for (o, &c0) in out.iter_mut().zip(term(0)) {
+        *o = c0 + s * *o;
+    }
+}
+
+/// [`evaluate`] of component `i` of a block (as [`evaluate_block`] lays it out).
+pub(crate) fn evaluate_block_component(block: &[f64], dim: usize, i: usize, s: f64) -> f64 {
+    let s1 = 1.0 - s;
+    let m = block.len() / dim;
+    let mut acc = block[(m - 1) * dim + i];
+    for j in (1..m - 1).rev() {
+        let factor = if j % 2 == 1 { s1 } else { s };
+        acc = block[j * dim + i] + factor * acc;
+    }
+    block[i] + s * acc
 }
 
 fn check_tolerances(tol: Tolerances) -> Result<()> {
