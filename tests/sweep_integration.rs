@@ -76,6 +76,7 @@ fn learn(
     seed: u64,
     integration: Integration,
     pipeline: bool,
+    replay: bool,
 ) -> (engine::WatchOutcome, Vec<f64>) {
     let opts = options(integration);
     let drawn = draw_teacher(n, seed, &opts).unwrap();
@@ -88,6 +89,7 @@ fn learn(
         dt: opts.dt,
         integration,
         pipeline,
+        replay,
         ..Default::default()
     };
     let out = watch(
@@ -106,8 +108,10 @@ fn the_fast_path_learns_what_the_full_path_learns() {
     for (n, seeds) in [(13usize, 3u64), (50, 3), (200, 1)] {
         for k in 0..seeds {
             let seed = derive_seed(0, n, k);
-            let (full, full_on) = learn(n, seed, Integration::Full, false);
-            let (fast, fast_on) = learn(n, seed, Integration::ActiveSet, k % 2 == 0);
+            // The fast path as `mimic sweep` takes it: the active set from 16 neurons on (the
+            // full integrator below), the teacher's cycle played back, two threads for even k.
+            let (full, full_on) = learn(n, seed, Integration::Full, false, false);
+            let (fast, fast_on) = learn(n, seed, Integration::Auto, k % 2 == 0, true);
             let id = format!("n {n} seed {seed}");
             assert!(full.wiring_correct && fast.wiring_correct, "{id}");
             assert_eq!(full.iterations, fast.iterations, "{id}: iterations");
