@@ -43,8 +43,10 @@ use std::sync::Arc;
 /// closed (module docs).
 pub const CLOSURE_TOL: f64 = 1e-8;
 
-/// `ln 0.9`: some neuron must pass 0.9 in a recorded period (a winner, as on a WLC cycle).
-const WINNER_LN_X: f64 = -0.105_360_515_657_826_3;
+/// `ln ½`: some neuron must pass one half in a recorded period. On a WLC cycle the winner
+/// reaches about `1 − 2(n−1)ε` (0.88 at n = 500, ε = 1e-4); a spiral into the interior
+/// fixed point, whose onsets also come closer and closer, stays near `x* ≈ 1/(2n − 1)`.
+const WINNER_LN_X: f64 = -std::f64::consts::LN_2;
 
 /// Onsets of the section neuron after which a network that has not closed a period is
 /// integrated live for ever.
@@ -745,8 +747,7 @@ impl Search {
                     .zip(&self.scratch)
                     .map(|(a, b)| (a - b).abs())
                     .fold(0.0, f64::max);
-                // A winner near 1 rules out a slow spiral into a fixed point, whose onsets
-                // also come closer and closer.
+                // A winner above one half rules out a slow spiral into a fixed point.
                 if gap <= CLOSURE_TOL && self.peak >= WINNER_LN_X {
                     // The seam halfway through the section neuron's on-time, as far from a
                     // switch as the period allows, so that no switch falls on it.
@@ -936,6 +937,23 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_long_cycle_closes_in_about_two_periods() {
+        // At n = 500 the winner only reaches ~0.88 (1 − 2(n−1)ε).
+        let n = 500;
+        let live = NetworkSolver::new(
+            teacher(n, 11),
+            0.0,
+            &initial_state(n, 0, 1e-4),
+            Tolerances::default(),
+            Integration::ActiveSet,
+        )
+        .unwrap();
+        let mut s = PeriodicSolver::new(live);
+        let period = s.close().unwrap().expect("the cycle closes");
+        assert!(s.t() < 2.5 * period, "closed at {} periods", s.t() / period);
     }
 
     #[test]
