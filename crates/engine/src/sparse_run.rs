@@ -13,8 +13,10 @@ use std::sync::atomic::AtomicBool;
 use std::sync::mpsc;
 use wlc::SparseSample;
 
-/// Samples per batch handed from the teacher's thread to the learner's.
-const BATCH: usize = 512;
+/// Samples per batch handed from the teacher's thread to the learner's: large enough that the
+/// channel's wake-ups stay out of the profile (512 cost 12 % of an n = 500 run: 10.5 s against
+/// 9.2 s), a few hundred kB each.
+const BATCH: usize = 4096;
 
 /// What the loop needs of a [`crate::Run`].
 pub(crate) struct Parts<'a> {
