@@ -761,13 +761,15 @@ impl<S: LogSystem> Solver<S> {
     }
 
     /// Append the dense output of the last step to `out`, coefficient vector by coefficient
-    /// vector (`terms × dim` numbers), building it first if needed; the number of terms.
-    /// [`evaluate_block`] evaluates it as [`Solver::dense_u`] does. The last step must exist.
+    /// vector, each padded with zeros to `LANES`-multiple length (`terms × stride` numbers),
+    /// building it first if needed; the number of terms. [`evaluate_block`] evaluates it as
+    /// [`Solver::dense_u`] does. The last step must exist.
     pub(crate) fn copy_dense(&self, out: &mut Vec<f64>) -> usize {
         self.ensure_dense();
         let dense = self.dense.borrow();
         for c in &dense.coefficients {
             out.extend_from_slice(c);
+            out.resize(out.len() + padded(c.len()) - c.len(), 0.0);
         }
         dense.coefficients.len()
     }
@@ -828,34 +830,56 @@ fn evaluate_all(c: &[Vec<f64>], s: f64, out: &mut [f64]) {
     }
 }
 
-/// [`evaluate_all`] on coefficients stored as one block of `out.len()`-long vectors
-/// ([`Solver::copy_dense`]): the same operations in the same order, the same bits.
+/// Components per chunk of [`evaluate_block`]: one 256-bit vector.
+pub(crate) const LANES: usize = 4;
+
+/// `dim` rounded up to a multiple of [`LANES`]: the stride of a stored block's rows.
+pub(crate) fn padded(dim: usize) -> usize {
+    dim.div_ceil(LANES) * LANES
+}
+
+/// [`evaluate_all`] on coefficients stored as one block of rows of `padded(out.len())`
+/// numbers ([`Solver::copy_dense`]): the same operations in the same order, the same bits.
+/// Four components at a time, each one's sum held in a register through all the terms (a
+/// pass per term through `out` made a playback's samples twice as slow).
 #[inline(always)]
 pub(crate) fn evaluate_block(block: &[f64], s: f64, out: &mut [f64]) {
     let s1 = 1.0 - s;
     let n = out.len();
-    let m = block.len() / n;
-    let term = |j: usize| &block[j * n..(j + 1) * n];
-    out.copy_from_slice(term(m - 1));
-    for j in (1..m - 1).rev() {
-        let factor = if j % 2 == 1 { s1 } else { s };
-        for (o, &cj) in out.iter_mut().zip(term(j)) {
-            *o = cj + factor * *o;
+    let stride = padded(n);
+    let m = block.len() / stride;
+    for (c, o) in out.chunks_mut(LANES).enumerate() {
+        let row = |j: usize| -> &[f64; LANES] {
+            let at = j * stride + c * LANES;
+            block[at..at + LANES]
+                .try_into()
+                .expect("rows are padded to LANES")
+        };
+        let mut acc = *row(m - 1);
+        for j in (1..m - 1).rev() {
+            let factor = if j % 2 == 1 { s1 } else { s };
+            let r = row(j);
+            for l in 0..LANES {
+                acc[l] = r[l] + factor * acc[l];
+            }
         }
-    }
-    for (o, &c0) in out.iter_mut().zip(term(0)) {
-        *o = c0 + s * *o;
+        let r0 = row(0);
+        for (l, o) in o.iter_mut().enumerate() {
+            *o = r0[l] + s * acc[l];
+        }
     }
 }
 
-/// [`evaluate`] of component `i` of a block (as [`evaluate_block`] lays it out).
+/// [`evaluate`] of component `i` of a block of `dim`-component rows (as [`evaluate_block`]
+/// lays it out).
 pub(crate) fn evaluate_block_component(block: &[f64], dim: usize, i: usize, s: f64) -> f64 {
+    let stride = padded(dim);
     let s1 = 1.0 - s;
-    let m = block.len() / dim;
-    let mut acc = block[(m - 1) * dim + i];
+    let m = block.len() / stride;
+    let mut acc = block[(m - 1) * stride + i];
     for j in (1..m - 1).rev() {
         let factor = if j % 2 == 1 { s1 } else { s };
-        acc = block[j * dim + i] + factor * acc;
+        acc = block[j * stride + i] + factor * acc;
     }
     block[i] + s * acc
 }
