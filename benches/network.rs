@@ -1,12 +1,14 @@
 //! Right-hand side and one-period integration, structured (O(n)) vs dense (faer), for
 //! n = 6, 13, 100, 1000, the two Runge–Kutta pairs on one period, and the full integrator
-//! against the active set at n = 100 and 1000. `cargo bench --bench network`.
+//! against the active set at n = 100 and 1000, and a sampled period integrated against played
+//! back (n = 13, 200). `cargo bench --bench network`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use wlc::{
-    ActiveSetSolver, Couplings, DenseNetwork, LogSystem, MeasureOptions, Method, Network, Pathway,
-    Solver, Tolerances, initial_state, measure_durations,
+    ActiveSetSolver, Couplings, DenseNetwork, Integration, LogSystem, MeasureOptions, Method,
+    Network, NetworkSolver, Pathway, PeriodicSolver, Solver, SparseSample, Tolerances,
+    initial_state, measure_durations,
 };
 
 fn network(n: usize) -> Network {
@@ -124,11 +126,50 @@ fn one_period_by_integration(c: &mut Criterion) {
     g.finish();
 }
 
+/// One period sampled every 0.1 time units as a learner watches it, integrated live against
+/// played back from the recorded cycle (`wlc::PeriodicSolver`), in one run: each iteration
+/// takes the next period of the same solver, so both are measured on the limit cycle.
+fn sampled_period_by_source(c: &mut Criterion) {
+    let mut g = c.benchmark_group("sampled_period_by_source");
+    g.sample_size(20);
+    for (n, integration) in [(13, Integration::Full), (200, Integration::ActiveSet)] {
+        let net = network(n);
+        let x0 = initial_state(n, 0, 1e-5);
+        let start = || {
+            NetworkSolver::new(net.clone(), 0.0, &x0, Tolerances::default(), integration).unwrap()
+        };
+        let mut played = PeriodicSolver::new(start());
+        let period = played.close().unwrap().expect("the cycle closes");
+        let samples = (period / 0.1) as usize;
+        let mut live = PeriodicSolver::integrated(start());
+        for (name, solver) in [("integrated", &mut live), ("played back", &mut played)] {
+            let mut t = solver.t();
+            let (mut x, mut sparse) = (vec![0.0; n], SparseSample::default());
+            g.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| {
+                    for _ in 0..samples {
+                        t += 0.1;
+                        while solver.t() < t {
+                            solver.step().unwrap();
+                        }
+                        if !solver.sparse_sample(t, &mut sparse) {
+                            solver.dense_x(t, &mut x);
+                        }
+                    }
+                    black_box((x[0], sparse.sum))
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     rhs,
     one_period,
     one_period_by_method,
-    one_period_by_integration
+    one_period_by_integration,
+    sampled_period_by_source
 );
 criterion_main!(benches);
