@@ -13,11 +13,18 @@
 //! switch detector on the dense output. Two successive onsets at `t_a` and `t_b` close a
 //! period when `max_i |ln x_i(t_b) − ln x_i(t_a)|` is at most [`CLOSURE_TOL`]. The transverse
 //! contraction of a WLC cycle is strong (each saddle passage divides a deviation by about
-//! `x/ε`), so the first period after the start already closes to 1e-11 at n = 13 and to 1e-9
-//! at n = 1000; what is left is the integrator's own step-to-step noise. The tolerance,
-//! 1e-8, sits above that noise and far below anything the learner resolves. A network that
-//! has not closed after [`MAX_LIVE_PERIODS`] onsets (one that is not periodic) is integrated
-//! live for ever, its recording dropped.
+//! `x/ε`): from the project's start (one neuron on, the rest at ε) the first comparison
+//! fails (the start is not on the cycle), the next one closes to 1e-13…1e-11 at n = 13 to
+//! 1000, and later laps stay within 1e-9 (the integrator's own step-to-step noise, seen on
+//! the active set at n = 500 and 1000). The tolerance, 1e-8, sits above that noise and far
+//! below anything the learner resolves; a period closes after about two. A winner above one
+//! half is required as well (`WINNER_LN_X`). A network that has not closed after
+//! [`MAX_LIVE_PERIODS`] onsets (one that is not periodic) is integrated live for ever, its
+//! recording dropped.
+//!
+//! The seam where one lap joins the next sits halfway through the section neuron's on-time,
+//! as far from a switch as the period allows: a seam on a switch would hide it from the
+//! switch detector (the root sits on the boundary of two steps from different laps).
 //!
 //! # What the playback gets wrong
 //! The recorded trajectory is the integrated one, so within a period it carries the same
@@ -29,7 +36,9 @@
 //!   compare both ways to 1e-9 in on-times and 1e-8 in γ.
 //!
 //! Memory: one period's steps, `terms × dim` numbers each (dim = n under the full
-//! integrator, members + 3 on the active set): about 0.4 MB at n = 13, 60 MB at n = 1000.
+//! integrator, members + 3 on the active set, rounded up to a multiple of four): about 0.4 MB
+//! at n = 13, 60 MB at n = 1000; [`PeriodicSolver::with_history`] keeps the two periods or so
+//! before the closing one too.
 
 use super::{NetworkSolver, QuiescentLaw, SparseSample, Stats};
 use super::{evaluate_block, evaluate_block_component};
