@@ -61,6 +61,10 @@ const WINNER_LN_X: f64 = -std::f64::consts::LN_2;
 /// integrated live for ever.
 pub const MAX_LIVE_PERIODS: usize = 8;
 
+/// Model time without a switch after which the search gives up (a network settling into a
+/// fixed point): [`crate::MeasureOptions`]' default `max_quiet`.
+pub const MAX_QUIET: f64 = 5000.0;
+
 /// One recorded step: where its dense output is, and (on the active set) its members.
 #[derive(Debug, Clone)]
 struct RecordedStep {
@@ -357,6 +361,8 @@ struct Search {
     peak: f64,
     // A period has closed at this onset; recording goes on to the seam one lap on.
     closed: Option<f64>,
+    // The last switch seen (or the start).
+    last_switch: f64,
     onsets: usize,
     // Keep every step from the start, so that the playback can be rewound to it.
     history: bool,
@@ -495,6 +501,7 @@ impl PeriodicSolver {
                 next_switch: None,
                 peak: f64::NEG_INFINITY,
                 closed: None,
+                last_switch: live.t(),
                 onsets: 0,
                 history,
                 cycle: RecordedCycle::new(n, epsilon, live.t()),
@@ -519,7 +526,8 @@ impl PeriodicSolver {
     }
 
     /// Step until a period has closed and return it; `None` for a network that has not
-    /// closed one after [`MAX_LIVE_PERIODS`] onsets (or one integrated live for ever). The
+    /// closed one after [`MAX_LIVE_PERIODS`] onsets or has not switched for [`MAX_QUIET`]
+    /// (or one integrated live for ever). The
     /// cheapest exact period of a network's limit cycle from a given start: about one period
     /// and a half of integration.
     ///
@@ -737,8 +745,12 @@ impl Search {
         }
         let before = self.switches.len();
         self.tracker.scan(live, &mut self.switches);
+        if self.switches.len() == before && live.t() - self.last_switch > MAX_QUIET {
+            return Found::NotPeriodic;
+        }
         for k in before..self.switches.len() {
             let s = self.switches[k];
+            self.last_switch = s.t;
             if self.anchor.is_some() && self.next_switch.is_none() {
                 self.next_switch = Some(s.t);
             }
@@ -980,6 +992,14 @@ mod tests {
         let mut s = PeriodicSolver::new(live);
         s.advance(500.0);
         assert!(!s.is_playing());
+        // Without switches the search gives up after MAX_QUIET instead of stepping for ever.
+        assert_eq!(s.close().unwrap(), None);
+        // Its damped oscillation still swaps the leader a few times early on.
+        assert!(
+            s.t() > MAX_QUIET && s.t() < 2.0 * MAX_QUIET,
+            "gave up at t = {}",
+            s.t()
+        );
     }
 
     impl PeriodicSolver {

@@ -99,7 +99,7 @@ mod kernels;
 mod sparse;
 
 pub use active::{ActiveSetSolver, Integration, QuiescentLaw};
-pub use cycle::{CLOSURE_TOL, MAX_LIVE_PERIODS, PeriodicSolver, RecordedCycle};
+pub use cycle::{CLOSURE_TOL, MAX_LIVE_PERIODS, MAX_QUIET, PeriodicSolver, RecordedCycle};
 pub use either::NetworkSolver;
 pub use sparse::{LawConstants, SparseSample};
 
