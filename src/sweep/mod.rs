@@ -100,16 +100,20 @@ pub fn one_teacher_with(
     // The fast path measures the period on the teacher it then plays back (one integration
     // of about two periods in all); `--integration full` is the reference: a period measured
     // apart, and every period integrated.
-    let played = match opts.integration {
-        Integration::Full => None,
-        integration => TeacherSource::closed_cycle(teacher.clone(), &x0, integration)?,
-    };
-    let out = match played {
-        Some((source, period)) => watch_source(source, &teacher, cfg, period, &watch_opts)?,
-        None => {
+    let out = match opts.integration {
+        Integration::Full => {
             let period = teacher_period(&teacher, &x0, opts.integration)?;
             watch(&teacher, &x0, cfg, period, &watch_opts)?
         }
+        integration => match TeacherSource::closed_cycle(teacher.clone(), &x0, integration)? {
+            Some((source, period)) => watch_source(source, &teacher, cfg, period, &watch_opts)?,
+            // No period closed: measured the long way (which reports a network that settles),
+            // and integrated live.
+            None => {
+                let period = measured_period(&teacher, &x0, integration)?;
+                watch(&teacher, &x0, cfg, period, &watch_opts)?
+            }
+        },
     };
     Ok(SweepRow {
         n,
@@ -128,9 +132,14 @@ pub fn one_teacher_with(
 /// integration; [`measure_durations`] for a network that does not close one.
 fn teacher_period(teacher: &Network, x0: &[f64], integration: Integration) -> Result<f64> {
     let live = NetworkSolver::new(teacher.clone(), 0.0, x0, Tolerances::default(), integration)?;
-    if let Some(period) = PeriodicSolver::new(live).close()? {
-        return Ok(period);
+    match PeriodicSolver::new(live).close()? {
+        Some(period) => Ok(period),
+        None => measured_period(teacher, x0, integration),
     }
+}
+
+/// The period by [`measure_durations`] from `x0`.
+fn measured_period(teacher: &Network, x0: &[f64], integration: Integration) -> Result<f64> {
     let measure = MeasureOptions {
         integration,
         x0: Some(x0.to_vec()),

@@ -490,20 +490,20 @@ impl ActiveSetSolver {
     }
 
     /// What a recorded step needs besides its dense output: the members, the quiescent
-    /// neurons' (count, Σa, Σb), the law's constants and ε.
-    pub(crate) fn record_parts(&self) -> (&[usize], [f64; 3], &Arc<LawConstants>, f64) {
+    /// neurons' (count, Σa, Σb) and the law's constants.
+    pub(crate) fn record_parts(&self) -> (&[usize], [f64; 3], &Arc<LawConstants>) {
         (
             &self.members,
             self.inner.system().quiescent,
             &self.constants,
-            self.network.epsilon(),
         )
     }
 
     /// The last step's dense output (members' u, then Y0…Y2) appended to `out`
-    /// ([`Solver::copy_dense`]); `(t_prev, h)` of the step and the number of terms.
-    pub(crate) fn copy_dense(&self, out: &mut Vec<f64>) -> ((f64, f64), usize) {
-        (self.inner.last_step(), self.inner.copy_dense(out))
+    /// ([`Solver::copy_dense`]); `(t_prev, h)` of the step.
+    pub(crate) fn copy_dense(&self, out: &mut Vec<f64>) -> (f64, f64) {
+        self.inner.copy_dense(out);
+        self.inner.last_step()
     }
 
     /// Integrate to `t` if needed and write `x(t)` into `out`.

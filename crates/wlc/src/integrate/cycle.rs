@@ -159,8 +159,8 @@ impl RecordedCycle {
                 });
             }
             NetworkSolver::ActiveSet(s) => {
-                let ((t_prev, h), _) = s.copy_dense(&mut self.coefficients);
-                let (members, quiescent, constants, _) = s.record_parts();
+                let (t_prev, h) = s.copy_dense(&mut self.coefficients);
+                let (members, quiescent, constants) = s.record_parts();
                 if self.member_sets.last().is_none_or(|m| m != members) {
                     self.member_sets.push(members.to_vec());
                 }

@@ -762,16 +762,15 @@ impl<S: LogSystem> Solver<S> {
 
     /// Append the dense output of the last step to `out`, coefficient vector by coefficient
     /// vector, each padded with zeros to `LANES`-multiple length (`terms × stride` numbers),
-    /// building it first if needed; the number of terms. [`evaluate_block`] evaluates it as
-    /// [`Solver::dense_u`] does. The last step must exist.
-    pub(crate) fn copy_dense(&self, out: &mut Vec<f64>) -> usize {
+    /// building it first if needed. [`evaluate_block`] evaluates it as [`Solver::dense_u`]
+    /// does. The last step must exist.
+    pub(crate) fn copy_dense(&self, out: &mut Vec<f64>) {
         self.ensure_dense();
         let dense = self.dense.borrow();
         for c in &dense.coefficients {
             out.extend_from_slice(c);
             out.resize(out.len() + padded(c.len()) - c.len(), 0.0);
         }
-        dense.coefficients.len()
     }
 
     /// Integrate to `t` if needed and write `x(t)` into `out`; `t` must not lie before the
@@ -802,14 +801,20 @@ fn stage_of<'a>(k: &'a [Vec<f64>], extra: &'a [Vec<f64>], j: usize, n: usize) ->
 /// `c0 + s(c1 + (1−s)(c2 + s(c3 + (1−s)(c4 + …))))`, alternating factors s and 1−s.
 #[inline(always)]
 fn evaluate(c: &[Vec<f64>], i: usize, s: f64) -> f64 {
+    alternating_horner(c.len(), s, |j| c[j][i])
+}
+
+/// `c(0) + s(c(1) + (1−s)(c(2) + s(…)))` over `m` coefficients, innermost first: the one
+/// order every dense-output evaluation here uses, so that all of them give the same bits.
+#[inline(always)]
+fn alternating_horner(m: usize, s: f64, c: impl Fn(usize) -> f64) -> f64 {
     let s1 = 1.0 - s;
-    let m = c.len();
-    let mut acc = c[m - 1][i];
+    let mut acc = c(m - 1);
     for j in (1..m - 1).rev() {
         let factor = if j % 2 == 1 { s1 } else { s };
-        acc = c[j][i] + factor * acc;
+        acc = c(j) + factor * acc;
     }
-    c[0][i] + s * acc
+    c(0) + s * acc
 }
 
 /// [`evaluate`] for every component at once, one pass over each coefficient vector, so that
@@ -874,14 +879,7 @@ pub(crate) fn evaluate_block(block: &[f64], s: f64, out: &mut [f64]) {
 /// lays it out).
 pub(crate) fn evaluate_block_component(block: &[f64], dim: usize, i: usize, s: f64) -> f64 {
     let stride = padded(dim);
-    let s1 = 1.0 - s;
-    let m = block.len() / stride;
-    let mut acc = block[(m - 1) * stride + i];
-    for j in (1..m - 1).rev() {
-        let factor = if j % 2 == 1 { s1 } else { s };
-        acc = block[j * stride + i] + factor * acc;
-    }
-    block[i] + s * acc
+    alternating_horner(block.len() / stride, s, |j| block[j * stride + i])
 }
 
 fn check_tolerances(tol: Tolerances) -> Result<()> {
