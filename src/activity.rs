@@ -4,15 +4,22 @@
 //!
 //! The file: a header `t,x1,…,xn` (n ≥ 3), then one row per sample, t in seconds, evenly spaced
 //! and increasing, every value a finite number. Which neuron is on is read from the largest x
-//! (with a small hysteresis, so that two neurons crossing near 1/2 do not flicker); the order is
-//! the cycle those switches follow, the durations the mean on-times of the complete ones.
+//! with a hysteresis of four standard deviations of the sensor noise at a crossing (the noise
+//! estimated from the file itself, [`learning::NoiseEstimator`]; at least 0.02) and a minimum
+//! dwell of [`MIN_DWELL`] samples, so that noise at a hand-over does not flicker; the order is
+//! the cycle most hand-overs follow, the durations the medians over the cycles that fit
+//! ([`engine::rhythm`]: hand-overs against the cycle and cycles set aside are reported).
 
 use engine::plugin::{HeardRecording, HeardSegment, Listening};
 use std::path::Path;
 use wlc::ActivityTrace;
 
-/// A neuron takes over only once it leads the current one by this much activity.
+/// A neuron takes over only once it leads the current one by this much activity (at least).
 const HYSTERESIS: f64 = 0.02;
+
+/// A winner must hold this many samples to count: shorter runs are a flicker, merged into the
+/// run around them.
+pub const MIN_DWELL: usize = 3;
 
 /// The motif count of an activity file, from its header alone (the config needs n before the
 /// run reads the rows).
@@ -127,13 +134,26 @@ pub fn read(path: &Path, n: usize) -> Result<HeardRecording, String> {
         ));
     }
     let h = (trace.t[trace.t.len() - 1] - trace.t[0]) / (trace.t.len() - 1) as f64;
-    let segments = winners(&trace);
-    let (order, durations_s) =
-        cycle(&segments, n).map_err(|m| format!("{}: {m}", path.display()))?;
+    let mut noise = learning::NoiseEstimator::default();
+    trace.x.iter().for_each(|x| noise.observe(x));
+    let margin = HYSTERESIS.max(4.0 * (2.0 * noise.model().variance(0.5)).sqrt());
+    let segments = without_flicker(winners(&trace, margin), MIN_DWELL as f64 * h);
+    if let Some(j) = (0..n).find(|&j| !segments.iter().any(|s| s.motif == j)) {
+        return Err(format!(
+            "{}: motif {} is never on (x{} is never the largest): a recorded activity must show every motif",
+            path.display(),
+            j + 1,
+            j + 1
+        ));
+    }
+    let rhythm =
+        engine::rhythm::rhythm(&segments, n).map_err(|m| format!("{}: {m}", path.display()))?;
+    let (order, durations_s) = (rhythm.order.clone(), rhythm.durations_s.clone());
     Ok(HeardRecording {
         file: path.to_path_buf(),
         order,
         durations_s,
+        rhythm: Some(rhythm),
         frame_rate_hz: 1.0 / h,
         segments,
         glide_s: 0.0,
@@ -172,7 +192,7 @@ fn check_time(t: &[f64]) -> Result<(), String> {
 /// The runs of the neuron that is on. A switch is detected with the hysteresis and dated where
 /// the two activities cross, by linear interpolation between the samples around the crossing
 /// (so the on-times do not depend on the sampling grid to first order).
-fn winners(trace: &ActivityTrace) -> Vec<HeardSegment> {
+fn winners(trace: &ActivityTrace, margin: f64) -> Vec<HeardSegment> {
     let mut segments = Vec::new();
     let Some(first) = trace.x.first() else {
         return segments;
@@ -181,7 +201,7 @@ fn winners(trace: &ActivityTrace) -> Vec<HeardSegment> {
     let mut start = trace.t[0];
     for (k, x) in trace.x.iter().enumerate() {
         let lead = argmax(x);
-        if lead != on && x[lead] > x[on] + HYSTERESIS {
+        if lead != on && x[lead] > x[on] + margin {
             let gap = |m: usize| trace.x[m][lead] - trace.x[m][on];
             let mut m = k;
             while m > 0 && gap(m) > 0.0 {
@@ -216,74 +236,17 @@ fn argmax(x: &[f64]) -> usize {
         .unwrap_or(0)
 }
 
-/// The cycle the runs follow (1-based, from motif 1) and the mean on-time of each motif over
-/// its complete runs (the first and the last run are cut by the recording's ends).
-fn cycle(segments: &[HeardSegment], n: usize) -> Result<(Vec<usize>, Vec<f64>), String> {
-    let mut next: Vec<Option<(usize, f64)>> = vec![None; n];
-    for w in segments.windows(2) {
-        let (a, b) = (w[0].motif, w[1].motif);
-        match next[a] {
-            None => next[a] = Some((b, w[1].start_s)),
-            Some((seen, when)) if seen != b => {
-                return Err(format!(
-                    "the switches follow no single cycle: after motif {} came motif {} (t = {when} s) and motif {} (t = {} s)",
-                    a + 1,
-                    seen + 1,
-                    b + 1,
-                    w[1].start_s
-                ));
-            }
-            _ => {}
+/// The runs with every run shorter than `min_s` merged away: a flicker between two runs of
+/// one motif joins them; one between two motifs gives its time to the run before.
+fn without_flicker(segments: Vec<HeardSegment>, min_s: f64) -> Vec<HeardSegment> {
+    let last = segments.len().saturating_sub(1);
+    let mut out: Vec<HeardSegment> = Vec::with_capacity(segments.len());
+    for (k, s) in segments.into_iter().enumerate() {
+        let short = s.end_s - s.start_s < min_s && k > 0 && k < last;
+        match out.last_mut() {
+            Some(prev) if short || prev.motif == s.motif => prev.end_s = s.end_s,
+            _ => out.push(s),
         }
     }
-    if let Some(j) = (0..n).find(|&j| !segments.iter().any(|s| s.motif == j)) {
-        return Err(format!(
-            "motif {} is never on (x{} is never the largest): a recorded activity must show every motif",
-            j + 1,
-            j + 1
-        ));
-    }
-    let mut order = vec![1usize];
-    let mut j = 0;
-    while order.len() < n {
-        match next[j] {
-            Some((k, _)) if k != 0 => {
-                order.push(k + 1);
-                j = k;
-            }
-            _ => {
-                return Err(format!(
-                    "the switches do not pass through all {n} motifs in one cycle (from motif 1: {})",
-                    crate::summary::order_text(&order)
-                ));
-            }
-        }
-    }
-    if next[j].map(|(k, _)| k) != Some(0) {
-        return Err(format!(
-            "the switches do not return to motif 1 after {}",
-            crate::summary::order_text(&order)
-        ));
-    }
-    let complete = &segments[1..segments.len() - 1];
-    let periods = complete.len() / n;
-    if periods < 2 {
-        let span = segments.last().map_or(0.0, |s| s.end_s) - segments[0].start_s;
-        return Err(format!(
-            "shows {} complete on-times over {span:.3} s, fewer than two periods of its {n} motifs: a recorded activity needs at least two periods",
-            complete.len()
-        ));
-    }
-    let mut sum = vec![0.0; n];
-    let mut count = vec![0usize; n];
-    for s in complete {
-        sum[s.motif] += s.end_s - s.start_s;
-        count[s.motif] += 1;
-    }
-    let durations = sum
-        .iter()
-        .zip(&count)
-        .map(|(s, &c)| s / c.max(1) as f64)
-        .collect();
-    Ok((order, durations))
+    out
 }

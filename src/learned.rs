@@ -51,7 +51,7 @@ pub fn learned_toml(
     let number = |v: f64| format!("{v:?}");
     let list = |v: &[String]| v.join(", ");
     let mut text = format!(
-        "# What the learner of {} learned (mimic {}). Render it with\n#   mimic render learned.toml\n# The teacher is the learned wiring, α = the learned γ; [backend] is the original's (edit its\n# motifs to render the same pattern with other sounds or manoeuvres).\n\n[network]\nepsilon = {}\ntime_scale_s = {}\n\n[teacher]\norder = [{}]\nalpha = [{}]\n\n[run]\nperiods = {}\n",
+        "# What the learner of {} learned (mimic {}). Render it with\n#   mimic render learned.toml\n# The teacher is the learned wiring, α = the learned couplings (summary: learner.alpha); [backend] is the original's (edit its\n# motifs to render the same pattern with other sounds or manoeuvres).\n\n[network]\nepsilon = {}\ntime_scale_s = {}\n\n[teacher]\norder = [{}]\nalpha = [{}]\n\n[run]\nperiods = {}\n",
         cfg.path.display(),
         env!("CARGO_PKG_VERSION"),
         number(cfg.epsilon),
@@ -102,5 +102,5 @@ pub fn of_summary(
     learner: &LearnerSummary,
     time_scale_s: f64,
 ) -> Result<String, String> {
-    learned_toml(cfg, &learner.order, &learner.gamma, time_scale_s)
+    learned_toml(cfg, &learner.order, &learner.alpha, time_scale_s)
 }

@@ -114,8 +114,13 @@ pub struct Summary {
 pub struct LearnerSummary {
     /// The learner's final wiring as an order, 1-based, starting at the teacher's first motif.
     pub order: Vec<usize>,
-    /// Final couplings γ per motif.
+    /// Final couplings γ per motif (the timing rule's, paper eq. 10).
     pub gamma: Vec<f64>,
+    /// The couplings learned, which `durations_s` and `learned.toml` use: γ, or — from a
+    /// noisy sensor, once the wiring is found — α calibrated to the observed on-times.
+    pub alpha: Vec<f64>,
+    /// Where `alpha` comes from: "timing rule" or "observed rhythm".
+    pub alpha_from: String,
     /// γ0 per motif.
     pub gamma0: Vec<f64>,
     /// On-times of the learner's final network, seconds per motif (`null` when it does not
@@ -134,14 +139,51 @@ pub struct LearnerSummary {
     pub phase: String,
     /// Observation rate, Hz.
     pub sample_rate_hz: f64,
-    /// Observation noise added (standard deviation of x).
-    pub noise: f64,
+    /// The sensor's noise as the learner estimated it from what it observed.
+    pub noise: NoiseSummary,
+    /// Observation noise added by the run (`[learner] noise`, standard deviation of x); until
+    /// this release `learner.noise` held this number.
+    pub noise_added: f64,
     /// Noise standard deviation the learner estimated from its observations.
     pub noise_estimate: f64,
     /// Edge threshold in force at the end.
     pub edge_threshold: f64,
     /// Seed.
     pub seed: u64,
+}
+
+/// `learner.noise` in `summary.json`: the sensor's noise σ²(x) = a² + b²x² as the learner
+/// estimated it ([`learning::NoiseModel`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct NoiseSummary {
+    /// a: the standard deviation at x = 0 (quantisation included).
+    pub additive: f64,
+    /// b: the standard deviation per unit of x.
+    pub proportional: f64,
+    /// True when the readings are clipped at zero.
+    pub clipped_at_zero: bool,
+    /// Share of the quiet neurons' readings that are exactly zero.
+    pub zero_share: f64,
+    /// The quiet neurons' level from the censored fit (0 unless clipped).
+    pub quiet_level: f64,
+    /// The quantisation step, when the readings are on one grid.
+    pub quantum: Option<f64>,
+    /// Readings the estimate rests on: quiet neurons, the winner's plateau.
+    pub readings: [usize; 2],
+}
+
+impl From<learning::NoiseModel> for NoiseSummary {
+    fn from(m: learning::NoiseModel) -> Self {
+        Self {
+            additive: m.additive,
+            proportional: m.proportional,
+            clipped_at_zero: m.clipped,
+            zero_share: m.zero_share,
+            quiet_level: m.quiet_level,
+            quantum: m.quantum,
+            readings: [m.readings.0, m.readings.1],
+        }
+    }
 }
 
 /// The rewiring section of `summary.json` (paper Theorems 2–3).
@@ -227,8 +269,13 @@ pub struct RecordingSummary {
     pub glide_s: f64,
     /// The order heard, 1-based.
     pub heard_order: Vec<usize>,
-    /// Mean duration per motif heard, s.
+    /// Duration per motif heard, s: `rhythm.estimate` says how (the median over the cycles
+    /// kept where the take is segmented by [`engine::rhythm`], else the mean).
     pub heard_durations_s: Vec<f64>,
+    /// The take's rhythm: `estimate`, `cycles`, `cycles_kept`, `set_aside` (cycle, start_s,
+    /// what happened), `out_of_cycle` hand-overs, per-motif `spread_s`, `tempo_drift`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rhythm: Option<engine::rhythm::Rhythm>,
     /// The segmentation.
     pub segments: Vec<SegmentSummary>,
     /// The order seen, 1-based (the same as `heard_order`, by the name a path's reader expects).
@@ -251,6 +298,7 @@ impl RecordingSummary {
             glide_s: h.glide_s,
             heard_order: h.order.clone(),
             heard_durations_s: h.durations_s.clone(),
+            rhythm: h.rhythm.clone(),
             seen_order: h.order.clone(),
             seen_durations_s: h.durations_s.clone(),
             look_alike: h
@@ -298,14 +346,34 @@ pub fn learned_sections(
     let alpha = teacher.network.couplings();
     let sigma = l.sigma().to_vec();
     let wiring_right = sigma.as_slice() == teacher.network.pathway().successors();
+    let complete = Pathway::from_successors(sigma.clone())
+        .ok()
+        .filter(|p| p.is_hamiltonian() && matches!(l.phase(), Phase::Tuning | Phase::Converged));
+    // From a noisy sensor the timing rule's γ carries the noise it integrates (Theorem 1's
+    // rate bounds how much it forgets); the observed on-times carry little of it. Once the
+    // wiring is found, α is calibrated to them instead (DESIGN.md, "Learning from a sensor").
+    let rhythm_alpha = complete
+        .as_ref()
+        .filter(|_| l.noise().is_noisy())
+        .and_then(|p| {
+            let d = l.observed_durations()?;
+            let c = wlc::calibrate(p, &d, epsilon, Some(1.0), &wlc::CalibrateOptions::default());
+            c.ok().map(|c| c.alpha)
+        });
+    let alpha_learned = rhythm_alpha.clone().unwrap_or_else(|| l.gamma().to_vec());
     // The learner's own rhythm, measured afresh from its final network when it can cycle.
     let durations_s = Pathway::from_successors(sigma.clone())
         .ok()
         .filter(|p| p.is_hamiltonian())
         .and_then(|p| {
-            Network::new(p, Couplings::any_finite(l.gamma().to_vec()).ok()?, epsilon).ok()
+            Network::new(
+                p,
+                Couplings::any_finite(alpha_learned.clone()).ok()?,
+                epsilon,
+            )
+            .ok()
         })
-        .filter(|_| l.gamma().iter().all(|g| *g > 0.0 && *g < 1.0))
+        .filter(|_| alpha_learned.iter().all(|g| *g > 0.0 && *g < 1.0))
         .and_then(|net| measure_durations(&net, &MeasureOptions::default()).ok())
         .map(|d| d.seconds(scale));
     let teacher_d = teacher.durations.seconds(scale);
@@ -357,6 +425,12 @@ pub fn learned_sections(
         LearnerSummary {
             order: metrics::order_from(&sigma, first),
             gamma: l.gamma().to_vec(),
+            alpha: alpha_learned,
+            alpha_from: if rhythm_alpha.is_some() {
+                "observed rhythm".into()
+            } else {
+                "timing rule".into()
+            },
             gamma0: rec.gamma0.clone(),
             durations_s,
             duration_errors,
@@ -367,7 +441,8 @@ pub fn learned_sections(
             period_estimate_s: l.period().map(|p| p * scale),
             phase: phase_name(l.phase()),
             sample_rate_hz: section.sample_rate_hz,
-            noise: section.noise,
+            noise: l.noise().into(),
+            noise_added: section.noise,
             noise_estimate: l.noise_sd(),
             edge_threshold: l.threshold(),
             seed: section.seed,

@@ -35,6 +35,7 @@ pub mod output;
 pub mod own_network;
 pub mod plot;
 pub mod plugin;
+pub mod rhythm;
 pub mod run;
 mod sparse_run;
 pub mod teacher;

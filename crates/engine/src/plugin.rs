@@ -177,8 +177,12 @@ pub struct HeardRecording {
     pub file: PathBuf,
     /// The cycle heard, 1-based, written from the lowest motif.
     pub order: Vec<usize>,
-    /// Mean on-time per motif (motif 1 first), s.
+    /// On-time per motif (motif 1 first), s: the median over the cycles kept where `rhythm`
+    /// is given, the mean otherwise.
     pub durations_s: Vec<f64>,
+    /// The take's rhythm: cycles set aside, out-of-cycle hand-overs, spreads, tempo drift
+    /// (`None` where the backend segments otherwise).
+    pub rhythm: Option<crate::rhythm::Rhythm>,
     /// The activity estimate x̂(t), one frame each `1 / frame_rate_hz` s.
     pub trace: ActivityTrace,
     /// Frames per second of `trace`.

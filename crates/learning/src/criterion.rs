@@ -226,6 +226,8 @@ impl EdgeRegression {
     }
 }
 
+use crate::NoiseModel;
+
 /// The decision "edge j → σ(j) is the teacher's": `residual ≤ threshold`.
 ///
 /// The threshold is absolute, not relative (1 − r² looks scale-free but is 0/0 once γ_j has
@@ -252,6 +254,26 @@ impl EdgeCriterion {
     pub const DEFAULT_THRESHOLD: f64 = 1e-6;
     /// Multiple of the expected noise contribution `n·s²` that the threshold keeps above it.
     pub const NOISE_FACTOR: f64 = 3.0;
+    /// Multiple of a true edge's expected residual under the sensor's noise model
+    /// ([`ExpectedResidual`]) that the threshold keeps above it.
+    pub const MODEL_FACTOR: f64 = 4.0;
+
+    /// The threshold for one edge whose expected residual under the sensor's noise is
+    /// `expected`: the larger of [`EdgeCriterion::threshold_for`] and `MODEL_FACTOR · expected`.
+    ///
+    /// ```
+    /// let c = learning::EdgeCriterion::default();
+    /// assert_eq!(c.threshold_with(7, 0.0, 0.0), 1e-6);
+    /// assert_eq!(c.threshold_with(7, 0.0, 1e-5), 4e-5);
+    /// ```
+    pub fn threshold_with(&self, n: usize, noise_sd: f64, expected: f64) -> f64 {
+        let floor = self.threshold_for(n, noise_sd);
+        if self.adapt_to_noise {
+            floor.max(Self::MODEL_FACTOR * expected)
+        } else {
+            floor
+        }
+    }
 
     /// The threshold in force for `n` neurons and an estimated noise standard deviation.
     pub fn threshold_for(&self, n: usize, noise_sd: f64) -> f64 {
@@ -270,6 +292,85 @@ impl Default for EdgeCriterion {
             threshold: Self::DEFAULT_THRESHOLD,
             adapt_to_noise: true,
         }
+    }
+}
+
+/// What a true edge's residual e_j grows to under sensor noise σ²(x) ([`crate::NoiseModel`]),
+/// accumulated over one interval from the observations.
+///
+/// On a true edge j → i the timing rule reads `γ_j = α_j + C f_j − η_i + W_j`, with two noise
+/// terms (the derivation is in `DESIGN.md`, "Learning from a sensor"):
+/// - `−η_i`, the reading's own noise, through the exact `−Δx_i` of the rule: white, adding
+///   `½⟨σ²(x_i)⟩` to e_j;
+/// - `W_j`, the noise of `∫G_i`, a random walk with increments `h·∇G_i·η`, where
+///   `∂G_i/∂x_i = 1 − 2Σx + 2x_j`, `∂G_i/∂x_k = −2x_i` (k ≠ i, j) and `∂G_i/∂x_j = 0`: over an
+///   interval of total variance V its spread about the fit is at most `V/4` (all of it in one
+///   step) and `V/6` when spread evenly; e_j gains half of it, taken at `V/8`.
+///
+/// ```
+/// use learning::criterion::ExpectedResidual;
+/// use learning::NoiseModel;
+/// let m = NoiseModel { additive: 0.01, ..Default::default() };
+/// let mut r = ExpectedResidual::new(3);
+/// for _ in 0..100 {
+///     r.add(0.1, &[1, 2, 0], &[1.0, 0.0, 0.0], &m);
+/// }
+/// let e = r.finish();
+/// // Edge 3 → 1 ends on the winner: ½a² of its own noise and the walk of ∫G_1.
+/// assert!(e[2] > 0.5e-4 && e[0] > 0.5e-4);
+/// ```
+#[derive(Debug, Clone)]
+pub struct ExpectedResidual {
+    time: f64,
+    direct: Vec<f64>,
+    walk: Vec<f64>,
+    var: Vec<f64>,
+}
+
+impl ExpectedResidual {
+    /// Accumulators for `n` edges.
+    pub fn new(n: usize) -> Self {
+        Self {
+            time: 0.0,
+            direct: vec![0.0; n],
+            walk: vec![0.0; n],
+            var: vec![0.0; n],
+        }
+    }
+
+    /// Add a sample `x` (as the rule sees it) ending a step of length `h` under wiring `sigma`.
+    pub fn add(&mut self, h: f64, sigma: &[usize], x: &[f64], model: &NoiseModel) {
+        if h <= 0.0 {
+            return;
+        }
+        self.time += h;
+        let sum: f64 = x.iter().sum();
+        for (v, &xi) in self.var.iter_mut().zip(x) {
+            *v = model.variance(xi.max(0.0));
+        }
+        let total: f64 = self.var.iter().sum();
+        for (j, &i) in sigma.iter().enumerate() {
+            let (vi, vj) = (self.var[i], self.var[j]);
+            let own = 1.0 - 2.0 * sum + 2.0 * x[j];
+            let others = (total - vi - vj).max(0.0);
+            self.direct[j] += h * vi;
+            self.walk[j] += h * h * (own * own * vi + 4.0 * x[i] * x[i] * others);
+        }
+    }
+
+    /// The expected residual per edge over the interval so far, and a fresh start.
+    pub fn finish(&mut self) -> Vec<f64> {
+        let t = self.time.max(f64::MIN_POSITIVE);
+        let out = self
+            .direct
+            .iter()
+            .zip(&self.walk)
+            .map(|(d, w)| 0.5 * d / t + w / 8.0)
+            .collect();
+        self.time = 0.0;
+        self.direct.iter_mut().for_each(|v| *v = 0.0);
+        self.walk.iter_mut().for_each(|v| *v = 0.0);
+        out
     }
 }
 

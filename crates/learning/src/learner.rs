@@ -1,6 +1,7 @@
 //! The streaming learner: algorithm S0–S2 of paper sec. IV.D, fed one observation at a time.
 
-use crate::criterion::{EdgeCriterion, EdgeFit, EdgeRegression, NoiseFloor};
+use crate::criterion::{EdgeCriterion, EdgeFit, EdgeRegression, ExpectedResidual, NoiseFloor};
+use crate::noise::{NoiseEstimator, NoiseModel};
 use crate::period::OnsetDetector;
 use crate::rewiring::Rewiring;
 use crate::sparse::SparseState;
@@ -139,7 +140,31 @@ pub struct Learner {
     // Set by the first active-set sample; then full vectors are refused.
     sparse: Option<Box<SparseState>>,
     dense_seen: bool,
+    // The sensor: its noise estimated from the readings, the model in force, a true edge's
+    // expected residual under it, and the readings as the rule sees them (clipped zeros
+    // replaced); full vectors only.
+    sensor: Box<SensorState>,
 }
+
+/// What the learner keeps of the sensor (see [`crate::noise`]).
+#[derive(Debug, Clone)]
+struct SensorState {
+    estimator: NoiseEstimator,
+    model: NoiseModel,
+    expected: ExpectedResidual,
+    conditioned: Vec<f64>,
+    since_refresh: usize,
+    thresholds: Vec<f64>,
+    // The last onset seen and each neuron's latest on-times (model units).
+    last_onset: Option<(usize, f64)>,
+    on_times: Vec<std::collections::VecDeque<f64>>,
+}
+
+/// On-times kept per neuron for [`Learner::observed_durations`].
+const KEPT_ON_TIMES: usize = 64;
+
+/// Samples between two refreshes of the noise model in force.
+const NOISE_REFRESH: usize = 512;
 
 impl Learner {
     /// Step S0: set up σ0, γ0, θ = 0.
@@ -191,6 +216,16 @@ impl Learner {
             threshold: config.criterion.threshold,
             sparse: None,
             dense_seen: false,
+            sensor: Box::new(SensorState {
+                estimator: NoiseEstimator::default(),
+                model: NoiseModel::default(),
+                expected: ExpectedResidual::new(n),
+                conditioned: vec![0.0; n],
+                since_refresh: 0,
+                thresholds: vec![config.criterion.threshold; n],
+                last_onset: None,
+                on_times: vec![std::collections::VecDeque::new(); n],
+            }),
             config,
         })
     }
@@ -284,6 +319,45 @@ impl Learner {
         self.noise_sd
     }
 
+    /// The sensor's noise as the learner estimated it from full observations (all zeros for a
+    /// noise-free teacher or active-set samples): additive and proportional parts, clipping at
+    /// zero, quantisation.
+    ///
+    /// ```
+    /// let l = learning::Learner::new(learning::LearnerConfig::new(1e-4, vec![0.5; 3])).unwrap();
+    /// assert!(!l.noise().is_noisy());
+    /// ```
+    pub fn noise(&self) -> NoiseModel {
+        self.sensor.estimator.model()
+    }
+
+    /// The teacher's on-times as observed: per neuron, the median of its latest on-times
+    /// between confirmed onsets (model units); `None` until every neuron has shown two. Full
+    /// observations only. The crossings that date them are set by two O(1) readings, so they
+    /// hold far less of a sensor's noise than γ, which integrates it (see `DESIGN.md`).
+    pub fn observed_durations(&self) -> Option<Vec<f64>> {
+        let on = &self.sensor.on_times;
+        on.iter().all(|v| v.len() >= 2).then(|| {
+            on.iter()
+                .map(|v| {
+                    let mut s: Vec<f64> = v.iter().copied().collect();
+                    s.sort_by(f64::total_cmp);
+                    let m = s.len() / 2;
+                    if s.len() % 2 == 1 {
+                        s[m]
+                    } else {
+                        0.5 * (s[m - 1] + s[m])
+                    }
+                })
+                .collect()
+        })
+    }
+
+    /// The edge thresholds in force at the end of the last interval, per edge.
+    pub fn thresholds(&self) -> &[f64] {
+        &self.sensor.thresholds
+    }
+
     /// When the learner first judged itself converged (model time), from its own estimates.
     pub fn converged_at(&self) -> Option<f64> {
         self.converged_at
@@ -350,16 +424,47 @@ impl Learner {
         self.dense_seen = true;
         let h = self.timing.last_t().map_or(0.0, |t0| t - t0);
         self.noise.observe(x);
+        let sensor = &mut *self.sensor;
+        sensor.estimator.observe(x);
+        sensor.since_refresh += 1;
+        if sensor.since_refresh >= NOISE_REFRESH {
+            sensor.since_refresh = 0;
+            self.refresh_noise();
+        }
+        let sensor = &mut *self.sensor;
+        let x = match sensor.model.censored_mean() {
+            Some(c) => {
+                for (o, &v) in sensor.conditioned.iter_mut().zip(x) {
+                    *o = if v == 0.0 { c } else { v };
+                }
+                &sensor.conditioned[..]
+            }
+            None => x,
+        };
+        if sensor.model.is_noisy() {
+            sensor
+                .expected
+                .add(h, self.wiring.sigma(), x, &sensor.model);
+        }
         self.timing
             .observe_into(self.wiring.sigma(), t, x, &mut self.delta_p);
         if self.phase != Phase::Warmup {
             self.regression.add(h, self.timing.gamma(), &self.delta_p);
         }
         let mut report = None;
-        if let Some(onset) = self.onsets.observe(t, x)
-            && onset.is_reference
-        {
-            report = self.end_interval(t);
+        if let Some(onset) = self.onsets.observe(t, x) {
+            let sensor = &mut *self.sensor;
+            if let Some((neuron, since)) = sensor.last_onset {
+                let kept = &mut sensor.on_times[neuron];
+                if kept.len() == KEPT_ON_TIMES {
+                    kept.pop_front();
+                }
+                kept.push_back(onset.t - since);
+            }
+            sensor.last_onset = Some((onset.neuron, onset.t));
+            if onset.is_reference {
+                report = self.end_interval(t);
+            }
         }
         Ok(report)
     }
@@ -444,9 +549,28 @@ impl Learner {
         Ok(report)
     }
 
+    /// Put the sensor's latest noise estimate in force: the timing rule's drive correction,
+    /// the clipped readings' replacement, the onset detector's hysteresis (four standard
+    /// deviations of the difference of two readings at one half, where hand-overs cross).
+    fn refresh_noise(&mut self) {
+        if self.sparse.is_some() {
+            return;
+        }
+        let model = self.sensor.estimator.model();
+        self.sensor.model = model;
+        self.timing.set_noise(model.is_noisy().then_some(model));
+        let crossing = 4.0 * (2.0 * model.variance(0.5)).sqrt();
+        self.onsets
+            .set_margin(self.config.switch_margin.max(crossing));
+    }
+
     fn end_interval(&mut self, t: f64) -> Option<IterationReport> {
+        if self.dense_seen {
+            self.refresh_noise();
+        }
         let gamma = self.timing.gamma().to_vec();
         if self.phase == Phase::Warmup {
+            self.sensor.expected.finish();
             self.noise.clear();
             self.phase = Phase::Rewiring { iteration: 1 };
             self.interval_start = t;
@@ -457,17 +581,24 @@ impl Learner {
         // The noise floor of this interval sets the decision level (see `EdgeCriterion`).
         self.noise_sd = self.noise.estimate();
         self.noise.clear();
+        let expected = self.sensor.expected.finish();
+        let (criterion, n, sd) = (self.config.criterion, self.len(), self.noise_sd);
+        for (th, e) in self.sensor.thresholds.iter_mut().zip(&expected) {
+            *th = criterion.threshold_with(n, sd, *e);
+        }
         self.threshold = self
-            .config
-            .criterion
-            .threshold_for(self.len(), self.noise_sd);
+            .sensor
+            .thresholds
+            .iter()
+            .copied()
+            .fold(criterion.threshold_for(n, sd), f64::max);
         self.kappa = fits.iter().map(|f| f.mean_p).reduce(f64::min);
         let sigma = self.wiring.sigma().to_vec();
         let (mut newly_found, mut confirmed_before, mut wrong) = (vec![], vec![], vec![]);
         let mut omega = Vec::new();
         for (j, fit) in fits.iter().enumerate() {
             let edge = (j, sigma[j]);
-            if fit.residual <= self.threshold {
+            if fit.residual <= self.sensor.thresholds[j] {
                 if self.confirmed[j] {
                     confirmed_before.push(edge);
                 } else {

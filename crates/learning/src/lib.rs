@@ -20,6 +20,7 @@
 pub mod criterion;
 pub mod lazy;
 pub mod learner;
+pub mod noise;
 pub mod period;
 pub mod rewiring;
 mod sparse;
@@ -29,6 +30,7 @@ mod vector;
 
 pub use criterion::{EdgeCriterion, EdgeFit, EdgeRegression, NoiseFloor};
 pub use learner::{IterationReport, Learner, LearnerConfig, Phase};
+pub use noise::{NoiseEstimator, NoiseModel};
 pub use period::{Onset, OnsetDetector};
 pub use rewiring::Rewiring;
 pub use timing::TimingRule;

@@ -83,6 +83,18 @@ impl<F: Frame> OnsetDetector<F> {
         }
     }
 
+    /// Change the hysteresis (the learner widens it to the noise it estimates at a hand-over).
+    ///
+    /// ```
+    /// let mut d = learning::OnsetDetector::new(0.05);
+    /// d.set_margin(0.2);
+    /// assert!(d.observe(0.0, &[0.6, 0.4]).is_none());
+    /// assert!(d.observe(1.0, &[0.45, 0.55]).is_none()); // leads by 0.1 < 0.2: no switch
+    /// ```
+    pub fn set_margin(&mut self, margin: f64) {
+        self.margin = margin;
+    }
+
     /// The current winner.
     pub fn winner(&self) -> Option<usize> {
         self.winner

@@ -117,6 +117,16 @@ pub(crate) fn small_one_minus_decay(z: f64) -> f64 {
     z * (1.0 - z * (0.5 - z / 6.0))
 }
 
+/// `G_σ(j) += E[noise²]` of the successor's reading, for every edge (see
+/// [`crate::NoiseModel::drive_bias`]).
+fn add_noise_bias(noise: Option<&(crate::NoiseModel, Option<f64>)>, xs: &[f64], g: &mut [f64]) {
+    if let Some((model, censored)) = noise {
+        for (g, &x) in g.iter_mut().zip(xs) {
+            *g += model.drive_bias(x, Some(x) == *censored);
+        }
+    }
+}
+
 /// One edge's terms at one sample: `x_σ(j)`, `p_j` and `G_σ(j)`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct EdgeEnd {
@@ -150,6 +160,8 @@ pub struct TimingRule {
     drive: Vec<f64>,
     // The σ under which the step-end terms were computed; empty before.
     cached_sigma: Vec<usize>,
+    // The sensor's noise, whose bias in G the rule adds back ([`TimingRule::set_noise`]).
+    noise: Option<(crate::NoiseModel, Option<f64>)>,
 }
 
 impl TimingRule {
@@ -166,7 +178,23 @@ impl TimingRule {
             successor_x: z(),
             drive: vec![0.0; n],
             cached_sigma: Vec::new(),
+            noise: None,
         }
+    }
+
+    /// Observations carry the sensor noise `model` (`None`: exact): each step's drive `G_i`
+    /// gets the noise's bias added back ([`crate::NoiseModel::drive_bias`]), a reading equal
+    /// to the model's censored mean counting as a clipped one.
+    ///
+    /// ```
+    /// let mut rule = learning::TimingRule::new(vec![0.3; 3], 1e-4);
+    /// rule.set_noise(Some(learning::NoiseModel { additive: 0.01, ..Default::default() }));
+    /// rule.observe(&[1, 2, 0], 0.0, &[0.9, 0.1, 0.01]);
+    /// ```
+    pub fn set_noise(&mut self, model: Option<crate::NoiseModel>) {
+        self.noise = model
+            .filter(crate::NoiseModel::is_noisy)
+            .map(|m| (m, m.censored_mean()));
     }
 
     /// The current γ (per neuron: the coupling of neuron j's outgoing edge).
@@ -205,10 +233,12 @@ impl TimingRule {
             std::mem::swap(xa, xb);
         } else {
             edge_terms(sigma, x_last, self.epsilon, xa, pa, ga);
+            add_noise_bias(self.noise.as_ref(), xa, ga);
             self.cached_sigma.clear();
             self.cached_sigma.extend_from_slice(sigma);
         }
         edge_terms(sigma, x, self.epsilon, xb, pb, gb);
+        add_noise_bias(self.noise.as_ref(), xb, gb);
         let n = self.gamma.len();
         let (pa, pb, ga, gb, xa, xb) = (&pa[..n], &pb[..n], &ga[..n], &gb[..n], &xa[..n], &xb[..n]);
         let (drive, delta_p) = (&mut self.drive[..n], &mut delta_p[..n]);

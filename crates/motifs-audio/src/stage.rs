@@ -85,11 +85,12 @@ fn listen_by_templates(
             m + 1
         )));
     }
-    let (order, durations) = cycle_of(&segs, n, "found by their templates").map_err(at)?;
+    let (order, durations, rhythm) = cycle_of(&segs, n, "found by their templates").map_err(at)?;
     Ok(HeardRecording {
         file: file.to_path_buf(),
         order,
         durations_s: durations,
+        rhythm,
         trace: wlc::ActivityTrace::default(),
         frame_rate_hz: 1.0 / crate::templates::HOP_S,
         segments: as_heard(&segs),
@@ -109,7 +110,11 @@ fn listen_by_templates(
 /// each motif; `how` says how the segments were found, for the message. A recording must show
 /// a complete cycle, and every motif at least twice over: two complete cycles between the
 /// partial first and last segments.
-fn cycle_of(segs: &[Segment], n: usize, how: &str) -> Result<(Vec<usize>, Vec<f64>), String> {
+///
+/// Where the take has two cycles that fit, the order is the one most hand-overs follow and the
+/// durations are the medians over the cycles kept ([`engine::rhythm`]: a skipped, swapped or
+/// held note sets its cycle aside instead of biasing the mean).
+fn cycle_of(segs: &[Segment], n: usize, how: &str) -> Result<Heard, String> {
     let Some((order0, durations)) = rhythm(segs, n) else {
         let found: Vec<String> = segs
             .iter()
@@ -129,8 +134,14 @@ fn cycle_of(segs: &[Segment], n: usize, how: &str) -> Result<(Vec<usize>, Vec<f6
             segs.len()
         ));
     }
-    Ok((from_lowest(&order0), durations))
+    Ok(match engine::rhythm::rhythm(&as_heard(segs), n) {
+        Ok(r) => (r.order.clone(), r.durations_s.clone(), Some(r)),
+        Err(_) => (from_lowest(&order0), durations, None),
+    })
 }
+
+/// The order, durations and rhythm of a segmented take.
+type Heard = (Vec<usize>, Vec<f64>, Option<engine::rhythm::Rhythm>);
 
 /// A cycle of motifs (0-based) as users write it: 1-based, from the lowest motif.
 fn from_lowest(cycle: &[usize]) -> Vec<usize> {
@@ -185,7 +196,7 @@ fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
     let n = cfg.sounds.len();
     unheard_sound(&wav, &trace, n).map_err(|why| format!("{}: {why}", file.display()))?;
     let segs = segments(&trace, 0.1, 0.03);
-    let (order, durations) =
+    let (order, durations, rhythm) =
         cycle_of(&segs, n, "heard").map_err(|why| format!("{}: {why}", file.display()))?;
     let glide = median_glide_s(&trace);
     let (listening, why) = if glide >= WLC_GLIDE_S {
@@ -207,6 +218,7 @@ fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
         file: file.to_path_buf(),
         order,
         durations_s: durations,
+        rhythm,
         trace,
         frame_rate_hz: 1.0 / crate::listen::HOP_S,
         segments: as_heard(&segs),

@@ -213,6 +213,7 @@ pub fn recognise(file: &Path, cfg: &RobotConfig) -> Result<HeardRecording, Strin
         file: file.to_path_buf(),
         order,
         durations_s,
+        rhythm: None,
         trace: wlc::ActivityTrace::default(),
         frame_rate_hz: 1.0 / h,
         segments,

@@ -1,0 +1,389 @@
+//! The rhythm of a segmented performance: its cycle, robust durations, and the cycles that do
+//! not fit it.
+//!
+//! A take of a real performance is imperfect: a note skipped, two neighbours swapped, one held
+//! twice as long, a flicker at a hand-over. The order is the cycle the *majority* of hand-overs
+//! follow (each motif's most frequent successor); every hand-over against it is an
+//! out-of-cycle event. A cycle (from one start of the first motif to the next) that is not the
+//! n motifs in that order, or in which a motif lasts more than [`STRETCH`] times (or less than
+//! 1/[`STRETCH`] of) its median, is set aside and listed with what happened. Durations are the
+//! **medians** over the cycles kept (a mistake moves a median by at most one rank), with each
+//! motif's spread (1.4826 × the median absolute deviation, the standard deviation for Gaussian
+//! timing) and the tempo drift over the take (the least-squares trend of the kept cycles'
+//! periods).
+
+use crate::plugin::HeardSegment;
+
+/// A motif's on-time this many times its median (or below its inverse) sets its cycle aside.
+pub const STRETCH: f64 = 1.5;
+
+/// A cycle set aside, and why.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SetAside {
+    /// The cycle's number in the take (1 = the first complete one).
+    pub cycle: usize,
+    /// When it started, s.
+    pub start_s: f64,
+    /// What happened, in words: "motif 3 skipped", "motifs 4 and 5 swapped", "motif 2
+    /// repeated", "motif 6 held 2.0× its median".
+    pub what: String,
+}
+
+/// A hand-over against the cycle.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct OutOfCycle {
+    /// When, s.
+    pub t_s: f64,
+    /// The motif that ended (1-based).
+    pub after: usize,
+    /// The motif that came (1-based).
+    pub came: usize,
+    /// The motif the cycle has next (1-based).
+    pub expected: usize,
+}
+
+/// What a take's segments show (see the module docs).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Rhythm {
+    /// The cycle, 1-based, from motif 1.
+    pub order: Vec<usize>,
+    /// The median on-time per motif over the cycles kept, s.
+    pub durations_s: Vec<f64>,
+    /// Each motif's spread over the cycles kept (1.4826 × MAD), s.
+    pub spread_s: Vec<f64>,
+    /// How the durations are estimated.
+    pub estimate: &'static str,
+    /// Complete cycles in the take.
+    pub cycles: usize,
+    /// The cycles kept.
+    pub cycles_kept: usize,
+    /// The cycles set aside.
+    pub set_aside: Vec<SetAside>,
+    /// The hand-overs against the cycle.
+    pub out_of_cycle: Vec<OutOfCycle>,
+    /// The kept cycles' periods, s, by cycle number (for the picture).
+    pub periods_s: Vec<(usize, f64)>,
+    /// The tempo drift over the take: the trend of the period from the first kept cycle to the
+    /// last, relative to the median period (+0.08: the last cycles 8 % slower).
+    pub tempo_drift: f64,
+}
+
+/// The rhythm of `segments` (0-based motifs, in time order) of `n` motifs; the first and last
+/// segment are taken as cut by the take's ends.
+///
+/// ```
+/// use engine::plugin::HeardSegment;
+/// // 1 → 2 → 3, each 2 s, for six cycles; motif 2 held 4 s once, and a flicker to 3 at t = 5.
+/// let mut segs = Vec::new();
+/// let mut t = 0.0;
+/// for c in 0..6 {
+///     for m in 0..3 {
+///         let d = if c == 3 && m == 1 { 4.0 } else { 2.0 };
+///         segs.push(HeardSegment { motif: m, start_s: t, end_s: t + d });
+///         t += d;
+///     }
+/// }
+/// let r = engine::rhythm::rhythm(&segs, 3).unwrap();
+/// assert_eq!(r.order, vec![1, 2, 3]);
+/// assert_eq!(r.durations_s, vec![2.0, 2.0, 2.0]);
+/// assert_eq!(r.set_aside.len(), 1);
+/// assert!(r.set_aside[0].what.contains("motif 2 held 2.0×"), "{:?}", r.set_aside);
+/// ```
+///
+/// # Errors
+/// A motif never on, successors that do not make one cycle through all n, fewer than two
+/// complete cycles that fit.
+pub fn rhythm(segments: &[HeardSegment], n: usize) -> Result<Rhythm, String> {
+    if let Some(j) = (0..n).find(|&j| !segments.iter().any(|s| s.motif == j)) {
+        return Err(format!("motif {} is never on", j + 1));
+    }
+    // Each motif's most frequent successor (ties: the first seen).
+    let mut counts = vec![vec![0usize; n]; n];
+    let mut first_seen = vec![vec![usize::MAX; n]; n];
+    for (k, w) in segments.windows(2).enumerate() {
+        let (a, b) = (w[0].motif, w[1].motif);
+        counts[a][b] += 1;
+        first_seen[a][b] = first_seen[a][b].min(k);
+    }
+    let next: Vec<Option<usize>> = (0..n)
+        .map(|a| {
+            (0..n).filter(|&b| counts[a][b] > 0).max_by(|&b, &c| {
+                counts[a][b]
+                    .cmp(&counts[a][c])
+                    .then(first_seen[a][c].cmp(&first_seen[a][b]))
+            })
+        })
+        .collect();
+    let mut order = vec![0usize];
+    while order.len() < n {
+        match next[*order.last().unwrap_or(&0)] {
+            Some(k) if !order.contains(&k) => order.push(k),
+            _ => {
+                return Err(format!(
+                    "the hand-overs do not pass through all {n} motifs in one cycle (each motif's most frequent successor, from motif 1: {})",
+                    order
+                        .iter()
+                        .map(|m| (m + 1).to_string())
+                        .collect::<Vec<_>>()
+                        .join(" → ")
+                ));
+            }
+        }
+    }
+    if next[order[n - 1]] != Some(0) {
+        return Err(format!(
+            "the hand-overs do not return to motif 1 after motif {}",
+            order[n - 1] + 1
+        ));
+    }
+    let successor = |m: usize| order[(order.iter().position(|&o| o == m).unwrap_or(0) + 1) % n];
+    let out_of_cycle = segments
+        .windows(2)
+        .filter(|w| w[1].motif != successor(w[0].motif))
+        .map(|w| OutOfCycle {
+            t_s: w[1].start_s,
+            after: w[0].motif + 1,
+            came: w[1].motif + 1,
+            expected: successor(w[0].motif) + 1,
+        })
+        .collect();
+    // Complete cycles: from a start of motif 1 to the next, after the take's cut first
+    // segment (the cut last one can only close a cycle).
+    let starts: Vec<usize> = (1..segments.len())
+        .filter(|&k| segments[k].motif == 0)
+        .collect();
+    let cycles: Vec<&[HeardSegment]> = starts.windows(2).map(|w| &segments[w[0]..w[1]]).collect();
+    let fits =
+        |c: &[HeardSegment]| c.len() == n && c.iter().zip(&order).all(|(s, &m)| s.motif == m);
+    let mut on_times = vec![Vec::new(); n];
+    for c in cycles.iter().filter(|c| fits(c)) {
+        for s in *c {
+            on_times[s.motif].push(s.end_s - s.start_s);
+        }
+    }
+    let first_medians: Vec<f64> = on_times.iter().map(|v| median(v)).collect();
+    let mut set_aside = Vec::new();
+    let mut kept = Vec::new();
+    for (k, c) in cycles.iter().enumerate() {
+        let what = if fits(c) {
+            c.iter().find_map(|s| {
+                let ratio = (s.end_s - s.start_s) / first_medians[s.motif];
+                (!(1.0 / STRETCH..=STRETCH).contains(&ratio))
+                    .then(|| format!("motif {} held {ratio:.1}× its median", s.motif + 1))
+            })
+        } else {
+            Some(misfit(c, &order))
+        };
+        match what {
+            Some(what) => set_aside.push(SetAside {
+                cycle: k + 1,
+                start_s: c[0].start_s,
+                what,
+            }),
+            None => kept.push((k + 1, *c)),
+        }
+    }
+    if kept.len() < 2 {
+        return Err(format!(
+            "shows {} complete cycle(s) of its {n} motifs that fit the cycle {} ({} set aside): a take needs at least two",
+            kept.len(),
+            order
+                .iter()
+                .map(|m| (m + 1).to_string())
+                .collect::<Vec<_>>()
+                .join(" → "),
+            set_aside.len()
+        ));
+    }
+    let mut on_times = vec![Vec::new(); n];
+    for (_, c) in &kept {
+        for s in *c {
+            on_times[s.motif].push(s.end_s - s.start_s);
+        }
+    }
+    let durations_s: Vec<f64> = on_times.iter().map(|v| median(v)).collect();
+    let spread_s = on_times
+        .iter()
+        .zip(&durations_s)
+        .map(|(v, m)| 1.4826 * median(&v.iter().map(|d| (d - m).abs()).collect::<Vec<_>>()))
+        .collect();
+    let periods_s: Vec<(usize, f64)> = kept
+        .iter()
+        .map(|(k, c)| (*k, c.iter().map(|s| s.end_s - s.start_s).sum()))
+        .collect();
+    let tempo_drift = drift(&periods_s);
+    Ok(Rhythm {
+        order: order.iter().map(|m| m + 1).collect(),
+        durations_s,
+        spread_s,
+        estimate: "median over the cycles kept",
+        cycles: cycles.len(),
+        cycles_kept: kept.len(),
+        set_aside,
+        out_of_cycle,
+        periods_s,
+        tempo_drift,
+    })
+}
+
+/// What is wrong with a cycle that is not the n motifs in order.
+fn misfit(c: &[HeardSegment], order: &[usize]) -> String {
+    let n = order.len();
+    let seen: Vec<usize> = c.iter().map(|s| s.motif).collect();
+    let name = |m: usize| (m + 1).to_string();
+    let missing: Vec<usize> = order
+        .iter()
+        .copied()
+        .filter(|m| !seen.contains(m))
+        .collect();
+    let repeated: Vec<usize> = order
+        .iter()
+        .copied()
+        .filter(|m| seen.iter().filter(|s| *s == m).count() > 1)
+        .collect();
+    if seen.len() == n && missing.is_empty() {
+        let wrong: Vec<usize> = (0..n).filter(|&k| seen[k] != order[k]).collect();
+        if wrong.len() == 2 && wrong[1] == wrong[0] + 1 {
+            return format!(
+                "motifs {} and {} swapped",
+                name(order[wrong[0]]),
+                name(order[wrong[1]])
+            );
+        }
+        return format!(
+            "out of order: {}",
+            seen.iter()
+                .map(|m| name(*m))
+                .collect::<Vec<_>>()
+                .join(" → ")
+        );
+    }
+    let mut parts = Vec::new();
+    if !missing.is_empty() {
+        let list: Vec<String> = missing.iter().map(|m| name(*m)).collect();
+        parts.push(format!("motif {} skipped", list.join(", ")));
+    }
+    if !repeated.is_empty() {
+        let list: Vec<String> = repeated.iter().map(|m| name(*m)).collect();
+        parts.push(format!("motif {} repeated", list.join(", ")));
+    }
+    if parts.is_empty() {
+        parts.push(format!(
+            "out of order: {}",
+            seen.iter()
+                .map(|m| name(*m))
+                .collect::<Vec<_>>()
+                .join(" → ")
+        ));
+    }
+    parts.join(", ")
+}
+
+/// The median (0 for none).
+fn median(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let m = s.len() / 2;
+    if s.len() % 2 == 1 {
+        s[m]
+    } else {
+        0.5 * (s[m - 1] + s[m])
+    }
+}
+
+/// The least-squares trend of the periods over the cycles, from the first to the last,
+/// relative to the median period.
+fn drift(periods: &[(usize, f64)]) -> f64 {
+    if periods.len() < 2 {
+        return 0.0;
+    }
+    let k = periods.len() as f64;
+    let mx = periods.iter().map(|p| p.0 as f64).sum::<f64>() / k;
+    let my = periods.iter().map(|p| p.1).sum::<f64>() / k;
+    let sxy: f64 = periods.iter().map(|p| (p.0 as f64 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = periods.iter().map(|p| (p.0 as f64 - mx).powi(2)).sum();
+    let span = (periods[periods.len() - 1].0 - periods[0].0) as f64;
+    let med = median(&periods.iter().map(|p| p.1).collect::<Vec<_>>());
+    if sxx > 0.0 && med > 0.0 {
+        sxy / sxx * span / med
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn take(pattern: &[(usize, f64)]) -> Vec<HeardSegment> {
+        let mut t = 0.0;
+        pattern
+            .iter()
+            .map(|&(m, d)| {
+                let s = HeardSegment {
+                    motif: m,
+                    start_s: t,
+                    end_s: t + d,
+                };
+                t += d;
+                s
+            })
+            .collect()
+    }
+
+    /// A melody of 4 notes over 8 cycles with one skip, one swap and one held note: the three
+    /// cycles are set aside with what happened, and the durations are the clean ones.
+    #[test]
+    fn mistakes_are_set_aside_and_named() {
+        let notes = [(0, 1.0), (1, 0.5), (2, 0.75), (3, 1.25)];
+        let mut pattern = vec![(3, 0.6)];
+        for c in 0..8 {
+            let mut cycle = notes.to_vec();
+            match c {
+                2 => {
+                    cycle.remove(2);
+                }
+                4 => cycle.swap(1, 2),
+                6 => cycle[3].1 *= 2.0,
+                _ => {}
+            }
+            pattern.extend(cycle);
+        }
+        pattern.push((0, 0.3));
+        let r = rhythm(&take(&pattern), 4).unwrap();
+        assert_eq!(r.order, vec![1, 2, 3, 4]);
+        assert_eq!(r.durations_s, vec![1.0, 0.5, 0.75, 1.25]);
+        let what: Vec<&str> = r.set_aside.iter().map(|s| s.what.as_str()).collect();
+        assert_eq!(
+            what,
+            vec![
+                "motif 3 skipped",
+                "motifs 2 and 3 swapped",
+                "motif 4 held 2.0× its median"
+            ]
+        );
+        assert_eq!(r.cycles_kept, 5);
+        assert!(r.out_of_cycle.len() >= 3);
+        assert!(r.tempo_drift.abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_steady_slowing_is_measured_as_drift() {
+        let mut pattern = vec![(2, 0.5)];
+        for c in 0..10 {
+            let s = 1.0 + 0.01 * c as f64;
+            pattern.extend([(0, s), (1, 2.0 * s), (2, 3.0 * s)]);
+        }
+        pattern.push((0, 0.5));
+        let r = rhythm(&take(&pattern), 3).unwrap();
+        // 9 % slower from the first cycle to the last, relative to the median (1.045 × 6 s).
+        assert!(
+            (r.tempo_drift - 0.09 / 1.045).abs() < 1e-9,
+            "{}",
+            r.tempo_drift
+        );
+    }
+}
