@@ -6,7 +6,7 @@
 //! and increasing, every value a finite number. Which neuron is on is read from the largest x
 //! with a hysteresis of four standard deviations of the sensor noise at a crossing (the noise
 //! estimated from the file itself, [`learning::NoiseEstimator`]; at least 0.02) and a minimum
-//! dwell of [`MIN_DWELL`] samples, so that noise at a hand-over does not flicker; the order is
+//! dwell of [`MIN_DWELL`] samples when the readings are noisy, so that noise at a hand-over does not flicker; the order is
 //! the cycle most hand-overs follow, the durations the medians over the cycles that fit
 //! ([`engine::rhythm`]: hand-overs against the cycle and cycles set aside are reported).
 
@@ -17,8 +17,8 @@ use wlc::ActivityTrace;
 /// A neuron takes over only once it leads the current one by this much activity (at least).
 const HYSTERESIS: f64 = 0.02;
 
-/// A winner must hold this many samples to count: shorter runs are a flicker, merged into the
-/// run around them.
+/// From a noisy sensor, a winner must hold this many samples to count: shorter runs are a
+/// flicker, merged into the run around them.
 pub const MIN_DWELL: usize = 3;
 
 /// The motif count of an activity file, from its header alone (the config needs n before the
@@ -136,8 +136,15 @@ pub fn read(path: &Path, n: usize) -> Result<HeardRecording, String> {
     let h = (trace.t[trace.t.len() - 1] - trace.t[0]) / (trace.t.len() - 1) as f64;
     let mut noise = learning::NoiseEstimator::default();
     trace.x.iter().for_each(|x| noise.observe(x));
-    let margin = HYSTERESIS.max(4.0 * (2.0 * noise.model().variance(0.5)).sqrt());
-    let segments = without_flicker(winners(&trace, margin), MIN_DWELL as f64 * h);
+    let model = noise.model();
+    let margin = HYSTERESIS.max(4.0 * (2.0 * model.variance(0.5)).sqrt());
+    // Exact activities do not flicker: the dwell is for a sensor's noise.
+    let dwell = if model.is_noisy() {
+        MIN_DWELL as f64 * h
+    } else {
+        0.0
+    };
+    let segments = without_flicker(winners(&trace, margin), dwell);
     if let Some(j) = (0..n).find(|&j| !segments.iter().any(|s| s.motif == j)) {
         return Err(format!(
             "{}: motif {} is never on (x{} is never the largest): a recorded activity must show every motif",

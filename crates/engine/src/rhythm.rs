@@ -185,7 +185,7 @@ pub fn rhythm(segments: &[HeardSegment], n: usize) -> Result<Rhythm, String> {
     }
     if kept.len() < 2 {
         return Err(format!(
-            "shows {} complete cycle(s) of its {n} motifs that fit the cycle {} ({} set aside): a take needs at least two",
+            "shows {} complete cycle(s) that fit the cycle {} ({} set aside), fewer than two periods of its {n} motifs: a take needs at least two periods",
             kept.len(),
             order
                 .iter()

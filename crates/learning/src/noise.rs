@@ -27,6 +27,9 @@
 /// Share of zeros among the quiet readings above which the sensor counts as clipping at zero.
 pub const CLIP_SHARE: f64 = 0.05;
 
+/// Quiet readings before the estimator gives a model.
+pub const MIN_READINGS: usize = 100;
+
 /// Readings kept per statistic: past this the estimator keeps every other one and halves its
 /// intake, so memory stays bounded however long the stream.
 const KEEP: usize = 8192;
@@ -197,8 +200,12 @@ impl NoiseEstimator {
         self.samples += 1;
     }
 
-    /// The model as estimated so far (all zeros before any quiet reading).
+    /// The model as estimated so far: all zeros (noise-free) until [`MIN_READINGS`] quiet
+    /// readings have been seen, too few to tell noise from a trajectory's own steps.
     pub fn model(&self) -> NoiseModel {
+        if self.quiet_level.len_seen < MIN_READINGS {
+            return NoiseModel::default();
+        }
         let zero_share = if self.zeros.1 > 0 {
             self.zeros.0 as f64 / self.zeros.1 as f64
         } else {

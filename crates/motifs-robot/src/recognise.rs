@@ -9,10 +9,15 @@
 //!    command, with spreads estimated from the data (median absolute deviations), and a switch
 //!    penalty — decoded by Viterbi into segments.
 //! 4. Each switch dated to a fraction of the sampling period, where the two classes' likelihoods
-//!    cross (linear interpolation between the two samples around the crossing).
+//!    cross (linear interpolation between the two samples around the crossing); then short
+//!    runs that are a blend of their neighbours dropped, and every switch re-dated by the two
+//!    classes' motion models fitted to the raw positions around it (`refine_switches`): where
+//!    the derivatives' likelihoods cross is biased towards the slower motif when the two move
+//!    at different speeds.
 //! 5. The cycle of segments (the shortest period of the class sequence, seen at least twice)
 //!    mapped onto the motifs: the k-th segment of a class in the cycle becomes that class's k-th
-//!    motif, in the table's order. A class with fewer segments per period than motifs (alike
+//!    motif, in the table's order; each position's duration is the median over the periods.
+//!    A class with fewer segments per period than motifs (alike
 //!    motifs that follow each other, as the zigzag's two straights) has its longest segments
 //!    split evenly between them.
 
@@ -199,7 +204,21 @@ pub fn recognise(file: &Path, cfg: &RobotConfig) -> Result<HeardRecording, Strin
         start = at;
     }
     runs.push((states[states.len() - 1], start, t[t.len() - 1]));
-    let runs = merge_blurred(runs, 2.0 * half as f64 * h);
+    let mut runs = merge_blurred(runs, 2.0 * half as f64 * h);
+    // The derivative window is cut at the recording's ends, where a moment of another class
+    // can be decoded; it would make the cut first (or last) motif count as complete.
+    let window = 2.0 * half as f64 * h;
+    while runs.len() > 2 && runs[0].2 - runs[0].1 < window {
+        runs.remove(0);
+        runs[0].1 = t[0];
+    }
+    while runs.len() > 2 && runs[runs.len() - 1].2 - runs[runs.len() - 1].1 < window {
+        runs.pop();
+        let last = runs.len() - 1;
+        runs[last].2 = t[t.len() - 1];
+    }
+    let mut runs = drop_blends(runs, &t, &pts, &classes);
+    refine_switches(&mut runs, &t, &pts, &classes);
     if runs.len() < 3 {
         return Err(format!(
             "{name}: the path is one motif class throughout ({}): no switch between motifs is seen, so there is no cycle to learn",
@@ -318,6 +337,190 @@ fn merge_blurred(runs: Vec<(usize, f64, f64)>, window_s: f64) -> Vec<(usize, f64
             Some(last) if last.0 == r.0 => last.2 = r.2,
             _ => out.push(r),
         }
+        k += 1;
+    }
+    out
+}
+
+/// How far (s) a switch may move from where the likelihoods cross, and how much of each
+/// neighbouring run (at most) its fit reads.
+const REFINE_REACH_S: f64 = 1.5;
+const REFINE_WINDOW_S: f64 = 3.0;
+
+/// Re-date every switch by the motion models of the two classes it joins, on the raw positions.
+///
+/// The speed and turn rate come from derivatives over a window, and across a switch between
+/// motifs of different speeds the faster one dominates the blended velocity: where (v̂, ω̂) cross
+/// between two classes is biased towards the slower motif. Here each candidate switch time τ
+/// predicts the positions around it exactly — class A's arc (its speed and turn rate) up to τ,
+/// class B's after, from one unknown pose at τ — and the pose is fitted by least squares, a
+/// rigid 2-D Procrustes problem with a closed form. The τ of least residual (a grid of a tenth
+/// of the sampling period, then a parabola through the best three) is the switch.
+fn refine_switches(
+    runs: &mut [(usize, f64, f64)],
+    t: &[f64],
+    pts: &[(f64, f64)],
+    classes: &[LookAlike],
+) {
+    let h = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    for k in 1..runs.len() {
+        let (a, b) = (runs[k - 1], runs[k]);
+        let at = b.1;
+        let lo = at - REFINE_WINDOW_S.min(0.5 * (a.2 - a.1));
+        let hi = at + REFINE_WINDOW_S.min(0.5 * (b.2 - b.1));
+        let first = t.partition_point(|&x| x < lo);
+        let last = t.partition_point(|&x| x <= hi);
+        if last < first + 8 {
+            continue;
+        }
+        let (ma, mb) = (
+            (classes[a.0].0, classes[a.0].1),
+            (classes[b.0].0, classes[b.0].1),
+        );
+        let cost = |tau: f64| {
+            procrustes_residual(&t[first..last], &pts[first..last], &[(tau, ma), (hi, mb)])
+        };
+        let reach = REFINE_REACH_S.min(0.45 * (hi - lo));
+        let step = 0.1 * h;
+        let count = (2.0 * reach / step).ceil() as usize;
+        let grid: Vec<(f64, f64)> = (0..=count)
+            .map(|i| {
+                let tau = at - reach + i as f64 * step;
+                (tau, cost(tau))
+            })
+            .collect();
+        let Some(best) = (0..grid.len()).min_by(|&i, &j| grid[i].1.total_cmp(&grid[j].1)) else {
+            continue;
+        };
+        let mut tau = grid[best].0;
+        if best > 0 && best + 1 < grid.len() {
+            let (c0, c1, c2) = (grid[best - 1].1, grid[best].1, grid[best + 1].1);
+            let curve = c0 - 2.0 * c1 + c2;
+            if curve > 0.0 {
+                tau += 0.5 * step * (c0 - c2) / curve;
+            }
+        }
+        let tau = tau.clamp(a.1.max(lo), b.2.min(hi));
+        runs[k - 1].2 = tau;
+        runs[k].1 = tau;
+    }
+}
+
+/// The displacement after `dt` (s; negative: before) of a unicycle moving at `v` with turn rate
+/// `w` from the origin, heading along x.
+fn arc(v: f64, w: f64, dt: f64) -> (f64, f64) {
+    if (w * dt).abs() < 1e-9 {
+        (v * dt, 0.5 * v * w * dt * dt)
+    } else {
+        (v / w * (w * dt).sin(), v / w * (1.0 - (w * dt).cos()))
+    }
+}
+
+/// A unicycle's position at `t` when it moves by `pieces` — (end time, (speed, turn rate)), the
+/// last running on for ever — from the origin heading along x at `t0` (t may precede t0: the
+/// first piece then runs backwards).
+fn piecewise_position(pieces: &[(f64, (f64, f64))], t0: f64, t: f64) -> (f64, f64) {
+    let (mut x, mut y, mut th, mut from) = (0.0, 0.0, 0.0f64, t0);
+    for (k, &(end, (v, w))) in pieces.iter().enumerate() {
+        let last = k + 1 == pieces.len();
+        let until = if last || t < end { t } else { end };
+        let (dx, dy) = arc(v, w, until - from);
+        let (c, s) = (th.cos(), th.sin());
+        x += c * dx - s * dy;
+        y += s * dx + c * dy;
+        th += w * (until - from);
+        if last || t < end {
+            break;
+        }
+        from = end;
+    }
+    (x, y)
+}
+
+/// The least-squares residual of the positions against a piecewise motion (see
+/// [`piecewise_position`]), from the best pose at the window's start: a rigid 2-D Procrustes
+/// problem, rotation and translation in closed form.
+fn procrustes_residual(t: &[f64], pts: &[(f64, f64)], pieces: &[(f64, (f64, f64))]) -> f64 {
+    let model: Vec<(f64, f64)> = t
+        .iter()
+        .map(|&tk| piecewise_position(pieces, t[0], tk))
+        .collect();
+    let k = pts.len() as f64;
+    let mean = |v: &[(f64, f64)]| {
+        let (sx, sy) = v.iter().fold((0.0, 0.0), |s, p| (s.0 + p.0, s.1 + p.1));
+        (sx / k, sy / k)
+    };
+    let (mq, mp) = (mean(&model), mean(pts));
+    let (mut dot, mut cross, mut qq, mut pp) = (0.0, 0.0, 0.0, 0.0);
+    for (q, p) in model.iter().zip(pts) {
+        let (qx, qy, px, py) = (q.0 - mq.0, q.1 - mq.1, p.0 - mp.0, p.1 - mp.1);
+        dot += qx * px + qy * py;
+        cross += qx * py - qy * px;
+        qq += qx * qx + qy * qy;
+        pp += px * px + py * py;
+    }
+    // min over θ of Σ|p − R(θ)q|² = Σ|p|² + Σ|q|² − 2·|(dot, cross)|.
+    (pp + qq - 2.0 * dot.hypot(cross)).max(0.0)
+}
+
+/// Drop the short runs that are a blend of their neighbours, not a motion of their own.
+///
+/// Between two motifs of different speeds the blended (v̂, ω̂) can pass near a third class
+/// (from 0.13 to 0.07 m/s through a straight at 0.095) for long enough to decode as a segment.
+/// A run shorter than twice [`REFINE_WINDOW_S`] is kept only when its own motion explains the
+/// raw positions around it better than its neighbours meeting directly, by more than
+/// [`SWITCH_PENALTY`] in units of the camera's noise variance (estimated from the fit itself).
+fn drop_blends(
+    runs: Vec<(usize, f64, f64)>,
+    t: &[f64],
+    pts: &[(f64, f64)],
+    classes: &[LookAlike],
+) -> Vec<(usize, f64, f64)> {
+    let motion = |c: usize| (classes[c].0, classes[c].1);
+    let mut out: Vec<(usize, f64, f64)> = Vec::with_capacity(runs.len());
+    let mut k = 0;
+    while k < runs.len() {
+        let r = runs[k];
+        let inner = !out.is_empty() && k + 1 < runs.len();
+        if inner && r.2 - r.1 < 2.0 * REFINE_WINDOW_S {
+            let (a, b) = (*out.last().expect("a run before"), runs[k + 1]);
+            let lo = r.1 - REFINE_WINDOW_S.min(0.5 * (a.2 - a.1));
+            let hi = r.2 + REFINE_WINDOW_S.min(0.5 * (b.2 - b.1));
+            let (first, last) = (
+                t.partition_point(|&x| x < lo),
+                t.partition_point(|&x| x <= hi),
+            );
+            if last > first + 8 {
+                let (tw, pw) = (&t[first..last], &pts[first..last]);
+                let own = procrustes_residual(
+                    tw,
+                    pw,
+                    &[(r.1, motion(a.0)), (r.2, motion(r.0)), (hi, motion(b.0))],
+                );
+                let steps = 12;
+                let direct = (0..=steps)
+                    .map(|i| {
+                        let tau = r.1 + (r.2 - r.1) * i as f64 / steps as f64;
+                        procrustes_residual(tw, pw, &[(tau, motion(a.0)), (hi, motion(b.0))])
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                let noise = (own / (2.0 * tw.len() as f64)).max(1e-12);
+                if (direct - own) / noise < SWITCH_PENALTY {
+                    let last = out.last_mut().expect("a run before");
+                    if b.0 == last.0 {
+                        last.2 = b.2;
+                        k += 2;
+                    } else {
+                        let mid = 0.5 * (r.1 + r.2);
+                        last.2 = mid;
+                        out.push((b.0, mid, b.2));
+                        k += 2;
+                    }
+                    continue;
+                }
+            }
+        }
+        out.push(r);
         k += 1;
     }
     out
@@ -446,7 +649,7 @@ fn align(seq: &[usize], pattern: &[usize], start: usize) -> (Vec<(usize, usize)>
     (aligned, glitches)
 }
 
-/// Order (1-based, from motif 1), mean duration per motif and the segments (by motif), from the
+/// Order (1-based, from motif 1), median duration per motif and the segments (by motif), from the
 /// runs of classes.
 fn cycle(runs: &[(usize, f64, f64)], classes: &[LookAlike], n: usize) -> Result<SeenCycle, String> {
     // Complete runs only: the first and last are cut by the recording's ends.
@@ -503,17 +706,24 @@ fn cycle(runs: &[(usize, f64, f64)], classes: &[LookAlike], n: usize) -> Result<
             class_name(&classes[c])
         ));
     }
-    // Per position in the cycle: its class and mean duration over the periods seen.
-    let mut mean = vec![0.0; period];
-    let mut count = vec![0usize; period];
+    // Per position in the cycle: the median duration over the periods seen (a segment merged
+    // with a missed neighbour, or cut short by a glitch, moves a median by one rank only).
+    let mut seen = vec![Vec::new(); period];
     for &(i, p) in &aligned {
         let r = complete[i];
-        mean[p] += r.2 - r.1;
-        count[p] += 1;
+        seen[p].push(r.2 - r.1);
     }
-    for (m, c) in mean.iter_mut().zip(&count) {
-        *m /= (*c).max(1) as f64;
-    }
+    let mean: Vec<f64> = seen
+        .iter_mut()
+        .map(|v| {
+            v.sort_by(f64::total_cmp);
+            match v.len() {
+                0 => 0.0,
+                k if k % 2 == 1 => v[k / 2],
+                k => 0.5 * (v[k / 2 - 1] + v[k / 2]),
+            }
+        })
+        .collect();
     // Positions → motifs: the k-th position of a class gets its k-th motif; a class with more
     // motifs than positions splits its longest positions evenly.
     let mut slots: Vec<(usize, f64, usize)> = Vec::new(); // (position, share of its duration, motif)
