@@ -74,7 +74,7 @@ pub fn caption(file: &str) -> Option<&'static str> {
             "The inset of the paper's Fig. 5C: the learner's path curvature (blue) with the teacher's superimposed (orange) in three windows, shifted by the lag D(t) picks; they coincide more as the learner learns. Numbers: curvature.csv."
         }
         "seen.svg" => {
-            "What was recognised in the recorded or watched teacher: the segmentation into motifs (the stripe) over what it was read from — the recording's spectrogram, or the path's turn rate with the motif table's turn rates dashed."
+            "What was recognised in the recorded or watched teacher: the segmentation into motifs (the stripe) over what it was read from — the recording's spectrogram, or the path's turn rate with the motif table's turn rates dashed. Where the take was read as a rhythm, two panels under it: each cycle's period (red: cycles set aside, listed in summary.json's recording.rhythm.set_aside; dashed: the tempo's trend) and each motif's on-times over the cycles kept with its median (dashed) and spread."
         }
         "spectrogram.svg" => {
             "Teacher (A) and learner (B) sound as log-frequency spectrograms, with the motifs heard in them as a stripe underneath."

@@ -219,7 +219,14 @@ pub fn run_observed(
     }
     activity.finish(&mut dir)?;
     outputs.write_network_figures(&mut dir, time_unit(cfg, &prepared))?;
-    if let Some(picture) = prepared.heard.as_ref().and_then(|h| h.picture.as_ref()) {
+    let seen = prepared
+        .heard
+        .as_ref()
+        .and_then(|h| match (&h.rhythm, &h.picture) {
+            (Some(r), picture) => Some(r.drawn_under(picture.as_deref())),
+            (None, picture) => picture.clone(),
+        });
+    if let Some(picture) = seen {
         dir.write("seen.svg", picture.as_bytes())?;
     }
     summary.files = dir.written().to_vec();

@@ -81,6 +81,11 @@ class Learner:
     iterations: Optional[int]
     kappa: Optional[float]
     period: Optional[float]
+    noise: dict[str, Any]
+    """The sensor's noise as estimated: additive, proportional, clipped_at_zero, zero_share,
+    quiet_level, quantum, readings (the keys of summary.json's learner.noise)."""
+    observed_durations: Optional[list[float]]
+    thresholds: list[float]
     def __init__(
         self, epsilon: float, gamma0: Sequence[float], initial_order: Optional[Sequence[int]] = None
     ) -> None: ...

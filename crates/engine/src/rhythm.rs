@@ -24,6 +24,8 @@ pub struct SetAside {
     pub cycle: usize,
     /// When it started, s.
     pub start_s: f64,
+    /// Its period, s.
+    pub period_s: f64,
     /// What happened, in words: "motif 3 skipped", "motifs 4 and 5 swapped", "motif 2
     /// repeated", "motif 6 held 2.0× its median".
     pub what: String,
@@ -63,6 +65,9 @@ pub struct Rhythm {
     pub out_of_cycle: Vec<OutOfCycle>,
     /// The kept cycles' periods, s, by cycle number (for the picture).
     pub periods_s: Vec<(usize, f64)>,
+    /// Per motif, its on-times in the cycles kept, (cycle number, s) (for the picture).
+    #[serde(skip)]
+    pub on_times_s: Vec<Vec<(usize, f64)>>,
     /// The tempo drift over the take: the trend of the period from the first kept cycle to the
     /// last, relative to the median period (+0.08: the last cycles 8 % slower).
     pub tempo_drift: f64,
@@ -178,6 +183,7 @@ pub fn rhythm(segments: &[HeardSegment], n: usize) -> Result<Rhythm, String> {
             Some(what) => set_aside.push(SetAside {
                 cycle: k + 1,
                 start_s: c[0].start_s,
+                period_s: c.iter().map(|s| s.end_s - s.start_s).sum(),
                 what,
             }),
             None => kept.push((k + 1, *c)),
@@ -196,9 +202,11 @@ pub fn rhythm(segments: &[HeardSegment], n: usize) -> Result<Rhythm, String> {
         ));
     }
     let mut on_times = vec![Vec::new(); n];
-    for (_, c) in &kept {
+    let mut on_times_s = vec![Vec::new(); n];
+    for (k, c) in &kept {
         for s in *c {
             on_times[s.motif].push(s.end_s - s.start_s);
+            on_times_s[s.motif].push((*k, s.end_s - s.start_s));
         }
     }
     let durations_s: Vec<f64> = on_times.iter().map(|v| median(v)).collect();
@@ -222,8 +230,154 @@ pub fn rhythm(segments: &[HeardSegment], n: usize) -> Result<Rhythm, String> {
         set_aside,
         out_of_cycle,
         periods_s,
+        on_times_s,
         tempo_drift,
     })
+}
+
+impl Rhythm {
+    /// Two charts of the take: each cycle's period with the set-aside cycles marked and the
+    /// drift's trend, and each motif's on-times over the cycles kept with its median.
+    pub fn charts(&self) -> Vec<crate::plot::Chart> {
+        use crate::plot::{Chart, Series, color};
+        let n = self.durations_s.len();
+        let kept = Series::dots("cycles kept", "#1f77b4", self.period_points());
+        let aside = Series::dots(
+            "set aside",
+            "#d62728",
+            self.set_aside
+                .iter()
+                .map(|a| (a.cycle as f64, a.period_s))
+                .collect(),
+        );
+        let mut tempo = Chart {
+            title: format!(
+                "The take's tempo: period per cycle ({} of {} kept), drift {:+.1} % over the take",
+                self.cycles_kept,
+                self.cycles,
+                100.0 * self.tempo_drift
+            ),
+            x_label: "cycle".into(),
+            y_label: "period (s)".into(),
+            series: vec![kept],
+            ..Default::default()
+        };
+        if !self.set_aside.is_empty() {
+            tempo.series.push(aside);
+        }
+        if let Some(trend) = self.trend_line() {
+            tempo.series.push(Series::dashed("trend", "#7f7f7f", trend));
+        }
+        let (first, last) = (
+            self.periods_s.first().map_or(1, |p| p.0) as f64,
+            self.periods_s.last().map_or(1, |p| p.0) as f64,
+        );
+        let mut on = Chart {
+            title: "On-time per motif over the cycles kept: median ± 1.4826·MAD, s".into(),
+            x_label: "cycle".into(),
+            y_label: "on-time (s)".into(),
+            ..Default::default()
+        };
+        for m in 0..n {
+            let c = color(m, n);
+            on.series.push(Series::dots(
+                format!(
+                    "M{} {:.3}±{:.3}",
+                    m + 1,
+                    self.durations_s[m],
+                    self.spread_s[m]
+                ),
+                c.clone(),
+                self.on_times_s[m]
+                    .iter()
+                    .map(|&(k, d)| (k as f64, d))
+                    .collect(),
+            ));
+            on.series.push(Series::dashed(
+                "",
+                c,
+                vec![(first, self.durations_s[m]), (last, self.durations_s[m])],
+            ));
+        }
+        vec![tempo, on]
+    }
+
+    fn period_points(&self) -> Vec<(f64, f64)> {
+        self.periods_s.iter().map(|&(k, p)| (k as f64, p)).collect()
+    }
+
+    /// The least-squares line through the kept periods, at the first and last kept cycle.
+    fn trend_line(&self) -> Option<Vec<(f64, f64)>> {
+        let pts = self.period_points();
+        if pts.len() < 2 {
+            return None;
+        }
+        let k = pts.len() as f64;
+        let (mx, my) = (
+            pts.iter().map(|p| p.0).sum::<f64>() / k,
+            pts.iter().map(|p| p.1).sum::<f64>() / k,
+        );
+        let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+        let at = |x: f64| (x, my + slope * (x - mx));
+        Some(vec![at(pts[0].0), at(pts[pts.len() - 1].0)])
+    }
+
+    /// `picture` (a backend's SVG of what it recognised, if any) with [`Rhythm::charts`] under
+    /// it, as one SVG document: what `seen.svg` holds.
+    ///
+    /// ```
+    /// use engine::plugin::HeardSegment;
+    /// let segs: Vec<HeardSegment> = (0..20)
+    ///     .map(|k| HeardSegment { motif: k % 3, start_s: k as f64, end_s: k as f64 + 1.0 })
+    ///     .collect();
+    /// let r = engine::rhythm::rhythm(&segs, 3).unwrap();
+    /// let svg = r.drawn_under(Some(r#"<svg xmlns="http://www.w3.org/2000/svg" width="600" height="200"><text x="10" y="20">spectrogram</text></svg>"#));
+    /// assert!(svg.contains("spectrogram") && svg.contains("period (s)"));
+    /// assert!(engine::layout::check(&svg).is_empty(), "{:?}", engine::layout::check(&svg));
+    /// ```
+    pub fn drawn_under(&self, picture: Option<&str>) -> String {
+        const PANEL: f64 = 260.0;
+        let (inner, w0, h0) = picture.map_or((String::new(), 0.0, 0.0), split_svg);
+        let width = w0.max(760.0);
+        let charts = self.charts();
+        let height = h0 + PANEL * charts.len() as f64;
+        let mut svg = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>{inner}"#
+        );
+        for (k, c) in charts.iter().enumerate() {
+            c.render_into(&mut svg, 0.0, h0 + k as f64 * PANEL, width, PANEL);
+        }
+        svg.push_str("</svg>\n");
+        svg
+    }
+}
+
+/// The content of an SVG document between its root tags, and the root's width and height.
+fn split_svg(svg: &str) -> (String, f64, f64) {
+    let Some(open) = svg.find("<svg") else {
+        return (String::new(), 0.0, 0.0);
+    };
+    let Some(close) = svg[open..].find('>').map(|k| open + k) else {
+        return (String::new(), 0.0, 0.0);
+    };
+    let tag = &svg[open..close];
+    let attr = |name: &str| {
+        let key = format!(" {name}=\"");
+        tag.find(&key)
+            .and_then(|k| {
+                let rest = &tag[k + key.len()..];
+                rest[..rest.find('"')?].parse::<f64>().ok()
+            })
+            .unwrap_or(0.0)
+    };
+    let end = svg.rfind("</svg>").unwrap_or(svg.len()).max(close + 1);
+    (
+        svg[close + 1..end].to_string(),
+        attr("width"),
+        attr("height"),
+    )
 }
 
 /// What is wrong with a cycle that is not the n motifs in order.

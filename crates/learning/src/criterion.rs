@@ -325,7 +325,13 @@ pub struct ExpectedResidual {
     direct: Vec<f64>,
     walk: Vec<f64>,
     var: Vec<f64>,
+    walk_var: Vec<f64>,
+    last: Vec<f64>,
 }
+
+/// How long (model time units) a quantisation error may stay the same: a reading that does
+/// not move keeps its rounding error, which the walk then sums coherently.
+pub const QUANTUM_MEMORY: f64 = 10.0;
 
 impl ExpectedResidual {
     /// Accumulators for `n` edges.
@@ -335,25 +341,45 @@ impl ExpectedResidual {
             direct: vec![0.0; n],
             walk: vec![0.0; n],
             var: vec![0.0; n],
+            walk_var: vec![0.0; n],
+            last: Vec::new(),
         }
     }
 
     /// Add a sample `x` (as the rule sees it) ending a step of length `h` under wiring `sigma`.
+    ///
+    /// A quantised sensor's rounding error is no white noise: it stays while the reading stays
+    /// on one step, about `q/|Δx|` samples, so its share `q²/12` of the variance enters the walk
+    /// that many times over (at most [`QUANTUM_MEMORY`] time units' worth).
     pub fn add(&mut self, h: f64, sigma: &[usize], x: &[f64], model: &NoiseModel) {
         if h <= 0.0 {
             return;
         }
+        if self.last.len() != x.len() {
+            self.last = x.to_vec();
+        }
         self.time += h;
         let sum: f64 = x.iter().sum();
-        for (v, &xi) in self.var.iter_mut().zip(x) {
-            *v = model.variance(xi.max(0.0));
+        let rounding = model.quantum.map_or(0.0, |q| q * q / 12.0);
+        let memory = (QUANTUM_MEMORY / h).max(1.0);
+        for (k, (&xk, &last)) in x.iter().zip(&self.last).enumerate() {
+            let v = model.variance(xk.max(0.0));
+            self.var[k] = v;
+            self.walk_var[k] = match model.quantum {
+                Some(q) => {
+                    let steps = (q / (xk - last).abs().max(1e-300)).clamp(1.0, memory);
+                    (v - rounding).max(0.0) + rounding * steps
+                }
+                None => v,
+            };
         }
-        let total: f64 = self.var.iter().sum();
+        self.last.copy_from_slice(x);
+        let total: f64 = self.walk_var.iter().sum();
         for (j, &i) in sigma.iter().enumerate() {
-            let (vi, vj) = (self.var[i], self.var[j]);
+            let (vi, vj) = (self.walk_var[i], self.walk_var[j]);
             let own = 1.0 - 2.0 * sum + 2.0 * x[j];
             let others = (total - vi - vj).max(0.0);
-            self.direct[j] += h * vi;
+            self.direct[j] += h * self.var[i];
             self.walk[j] += h * h * (own * own * vi + 4.0 * x[i] * x[i] * others);
         }
     }

@@ -157,6 +157,8 @@ struct SensorState {
     thresholds: Vec<f64>,
     // The last onset seen and each neuron's latest on-times (model units).
     last_onset: Option<(usize, f64)>,
+    // The last rewiring iteration found no edge while some were wrong.
+    stalled: bool,
     on_times: Vec<std::collections::VecDeque<f64>>,
 }
 
@@ -224,6 +226,7 @@ impl Learner {
                 since_refresh: 0,
                 thresholds: vec![config.criterion.threshold; n],
                 last_onset: None,
+                stalled: false,
                 on_times: vec![std::collections::VecDeque::new(); n],
             }),
             config,
@@ -610,6 +613,29 @@ impl Learner {
                 omega.push(j);
                 self.confirmed[j] = false;
             }
+        }
+        // Under sensor noise a false edge's residual can fall among the true ones' and be
+        // confirmed; it then holds a successor the shift needs, and Theorem 3's search stalls
+        // for ever. Two iterations in a row that find no edge while edges are wrong release
+        // the confirmed edge nearest its threshold into the shift. Exact observations never
+        // get here: the criterion is right and the bound n − 1 holds.
+        let stalled = newly_found.is_empty() && !omega.is_empty();
+        let stalled_twice = stalled && self.sensor.stalled;
+        self.sensor.stalled = stalled && matches!(self.phase, Phase::Rewiring { .. });
+        if stalled_twice
+            && self.sensor.model.is_noisy()
+            && matches!(self.phase, Phase::Rewiring { .. })
+            && let Some(j) = (0..fits.len())
+                .filter(|&j| self.confirmed[j])
+                .max_by(|&a, &b| {
+                    let ratio = |j: usize| fits[j].residual / self.sensor.thresholds[j];
+                    ratio(a).total_cmp(&ratio(b))
+                })
+        {
+            self.confirmed[j] = false;
+            confirmed_before.retain(|e| e.0 != j);
+            wrong.push((j, sigma[j]));
+            omega.push(j);
         }
         let iteration = match self.phase {
             Phase::Rewiring { iteration } => iteration,

@@ -212,24 +212,26 @@ impl NoiseEstimator {
             0.0
         };
         let clipped = zero_share >= CLIP_SHARE;
+        let quantum = quantum_of(&self.readings.values);
+        let d3_sd = self.quiet_d3.quantile(0.5) / D3_MEDIAN;
         let mut quiet_level = 0.0;
-        let mut a = if clipped && zero_share <= 0.95 {
+        let mut censored_sd = 0.0;
+        let mut a = d3_sd;
+        if clipped && zero_share <= 0.95 {
             // Censored-normal fit from the share of zeros and the 75th percentile.
             let q75 = self.quiet_level.quantile(0.75);
             let z0 = normal_quantile(zero_share);
             let denom = Z75 - z0;
-            if q75 > 0.0 && denom > 0.05 {
-                let a = q75 / denom;
-                quiet_level = -a * z0;
-                a
-            } else {
-                0.0
+            let fit = (q75 > 0.0 && denom > 0.05).then(|| q75 / denom);
+            // Zeros of a quantised sensor whose noise is within a few steps are its rounding
+            // of quiet neurons to 0, not noise cut off at zero: nothing to replace.
+            let rounding = quantum.is_some_and(|q| fit.is_some_and(|a| a < 4.0 * q));
+            if let (Some(fit), false) = (fit, rounding) {
+                a = fit;
+                censored_sd = fit;
+                quiet_level = -fit * z0;
             }
-        } else {
-            self.quiet_d3.quantile(0.5) / D3_MEDIAN
-        };
-        let censored_sd = a;
-        let quantum = quantum_of(&self.readings.values);
+        }
         if let Some(q) = quantum {
             a = (a * a + q * q / 12.0).sqrt();
         }
@@ -246,7 +248,7 @@ impl NoiseEstimator {
             zero_share,
             clipped,
             quiet_level,
-            censored_sd: if clipped { censored_sd } else { 0.0 },
+            censored_sd,
             quantum,
             readings: (self.quiet_level.len_seen, self.plateau_d3.len_seen),
         }

@@ -347,6 +347,28 @@ impl Learner {
         self.inner.period()
     }
 
+    /// The sensor's noise as the learner estimated it from what it observed, a dict with the
+    /// keys of `summary.json`'s `learner.noise`: `additive`, `proportional`, `clipped_at_zero`,
+    /// `zero_share`, `quiet_level`, `quantum`, `readings`.
+    #[getter]
+    fn noise<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let summary = app::summary::NoiseSummary::from(self.inner.noise());
+        to_py(py, &serde_json::to_value(summary).map_err(|e| PyValueError::new_err(e.to_string()))?)
+    }
+
+    /// The teacher's on-times as observed, the median per motif (model units; `None` until
+    /// every motif was seen on twice).
+    #[getter]
+    fn observed_durations(&self) -> Option<Vec<f64>> {
+        self.inner.observed_durations()
+    }
+
+    /// The edge thresholds in force at the end of the last interval, per edge.
+    #[getter]
+    fn thresholds(&self) -> Vec<f64> {
+        self.inner.thresholds().to_vec()
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Learner(phase={:?}, sigma={:?})",

@@ -89,6 +89,36 @@ def test_a_learner_copies_a_teacher_scipy_integrated():
     assert np.abs(learner.gamma - alpha).max() < 1e-3
 
 
+def test_a_learner_copies_a_teacher_through_proportional_noise():
+    # A 7-neuron teacher (SciPy) seen through 0.5 % multiplicative noise: the wiring is found
+    # and the noise estimated is the noise added.
+    order, eps = [1, 5, 3, 7, 2, 6, 4], 1e-4
+    n = len(order)
+    alpha = np.array([0.35, 0.6, 0.45, 0.7, 0.3, 0.55, 0.5])
+    pred = {order[(k + 1) % n] - 1: order[k] - 1 for k in range(n)}
+    rho = np.full((n, n), 2.0)
+    for i in range(n):
+        rho[i, i] = 1.0
+        rho[i, pred[i]] = alpha[pred[i]]
+    x0 = np.full(n, eps)
+    x0[0] = 1 - (n - 1) * eps
+    t_end = 30 * mimic.durations(order, list(alpha), eps)["period"]
+    sol = solve_ivp(lambda _, x: x * (1 - rho @ x) + eps, (0, t_end), x0, method="DOP853",
+                    rtol=1e-10, atol=1e-14, dense_output=True)
+    t = np.arange(0.05, t_end, 0.05)
+    rng = np.random.default_rng(3)
+    X = sol.sol(t).T
+    X = X * (1 + 0.005 * rng.standard_normal(X.shape))
+    learner = mimic.Learner(eps, [1.0] * n)
+    learner.observe_many(t, X)
+    assert learner.order == order, learner.reports[-1]
+    assert abs(learner.noise["proportional"] - 0.005) < 5e-4, learner.noise
+    assert not learner.noise["clipped_at_zero"]
+    truth = mimic.durations(order, list(alpha), eps)["durations"]
+    seen = learner.observed_durations
+    assert max(abs(a - b) / b for a, b in zip(seen, truth)) < 0.01, (seen, truth)
+
+
 def test_run_equals_the_cli_run(cli, tmp_path):
     out = tmp_path / "cli"
     assert run_cli(cli, "run", "configs/paper-3-neurons.toml", "--out", str(out), "--quiet").returncode == 0
