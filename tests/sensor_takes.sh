@@ -2,7 +2,8 @@
 # Learning from what sensors report, on data mimic did not make (numpy and SciPy in a virtual
 # environment): a 7-neuron activity with 2 % proportional noise, with 3 % additive noise clipped
 # at zero, and with a flicker at every hand-over (tests/activity/noisy_teacher.py); and a played
-# melody with a skipped note, a swap and a held note (tests/audio/played_melody.py). Each must
+# melody with a skipped note, a swap and a held note (tests/audio/played_melody.py), and one that
+# sox plays with a note skipped and one held twice as long (sox installed when missing). Each must
 # be learned: the wiring, and the durations within 2 % of the clean ones (the melody's within
 # 3 %: its ±5 % jitter); the melody's three mistakes set aside and named in summary.json.
 # Usage: tests/sensor_takes.sh [MIMIC_BINARY]
@@ -52,4 +53,40 @@ for word in ("skipped", "swapped", "held"):
 print(f"played melody: order {s['learner']['order']}, durations within {100 * max(errs):.2f} % of "
       f"the clean ones ({r['estimate']}, {r['cycles_kept']} of {r['cycles']} cycles kept); set "
       f"aside: {whats}; tempo drift {100 * r['tempo_drift']:+.2f} %")
+PY
+# The same kind of take from sox: six tones, 10 cycles, motif 3 skipped in cycle 4 and motif 5
+# held twice as long in cycle 7.
+if ! command -v sox >/dev/null 2>&1; then
+  apt-get update -qq && apt-get install -y -qq sox >/dev/null
+fi
+hz=(261.63 329.63 392.00 440.00 523.25 587.33)
+dur=(0.40 0.20 0.30 0.20 0.60 0.30)
+files=()
+k=0
+for cycle in 1 2 3 4 5 6 7 8 9 10; do
+  for m in 1 4 2 6 3 5; do
+    [ "$cycle" = 4 ] && [ "$m" = 3 ] && continue
+    d=${dur[$((m-1))]}
+    [ "$cycle" = 7 ] && [ "$m" = 5 ] && d=1.20
+    f="$work/sox$k.wav"
+    sox -n -r 22050 -b 16 -c 1 "$f" synth "$d" sine "${hz[$((m-1))]}" vol 0.6
+    files+=("$f")
+    k=$((k+1))
+  done
+done
+sox "${files[@]}" "$work/sox-take.wav"
+sed "s|^recording = .*|recording = \"$work/sox-take.wav\"|" configs/audio-from-recording.toml > "$work/sox.toml"
+"$mimic" run "$work/sox.toml" --quiet --out "$work/sox"
+python3 - "$work/sox/summary.json" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1]))
+want = [0.40, 0.20, 0.30, 0.20, 0.60, 0.30]
+r = s["recording"]["rhythm"]
+assert s["learner"]["order"] == [1, 4, 2, 6, 3, 5], s["learner"]["order"]
+errs = [abs(a - b) / b for a, b in zip(s["learner"]["durations_s"], want)]
+assert max(errs) < 0.02, errs
+whats = sorted(a["what"] for a in r["set_aside"])
+assert len(whats) == 2 and any("skipped" in w for w in whats) and any("held" in w for w in whats), r["set_aside"]
+print(f"sox take: order right, durations within {100 * max(errs):.2f} %; set aside: {' | '.join(whats)}")
+print("5 passed, 0 failed")
 PY

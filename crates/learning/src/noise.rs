@@ -152,12 +152,16 @@ pub struct NoiseEstimator {
 }
 
 impl NoiseEstimator {
-    /// Feed one observation (every reading as the sensor gave it).
+    /// Feed one observation (every reading as the sensor gave it). A frame equal to the last
+    /// one is skipped: a recording sampled faster than it was made holds its frames, and a
+    /// held frame is no new reading (counting it would bias the choice of quiet readings).
     pub fn observe(&mut self, x: &[f64]) {
         let n = x.len();
         if self.last.len() != n {
             self.last = vec![[0.0; 3]; n];
             self.samples = 0;
+        } else if self.samples > 0 && x.iter().zip(&self.last).all(|(v, h)| *v == h[0]) {
+            return;
         }
         let top = top3(x);
         let excluded = 3.min(n.saturating_sub(2));
