@@ -433,20 +433,7 @@ fn misfit(c: &[HeardSegment], order: &[usize]) -> String {
     parts.join(", ")
 }
 
-/// The median (0 for none).
-fn median(v: &[f64]) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    let m = s.len() / 2;
-    if s.len() % 2 == 1 {
-        s[m]
-    } else {
-        0.5 * (s[m - 1] + s[m])
-    }
-}
+pub use learning::noise::median;
 
 /// The least-squares trend of the periods over the cycles, from the first to the last,
 /// relative to the median period.

@@ -342,16 +342,7 @@ impl Learner {
         let on = &self.sensor.on_times;
         on.iter().all(|v| v.len() >= 2).then(|| {
             on.iter()
-                .map(|v| {
-                    let mut s: Vec<f64> = v.iter().copied().collect();
-                    s.sort_by(f64::total_cmp);
-                    let m = s.len() / 2;
-                    if s.len() % 2 == 1 {
-                        s[m]
-                    } else {
-                        0.5 * (s[m - 1] + s[m])
-                    }
-                })
+                .map(|v| crate::noise::median(&v.iter().copied().collect::<Vec<_>>()))
                 .collect()
         })
     }

@@ -350,6 +350,26 @@ fn on_grid(v: f64, step: f64) -> bool {
     (r - r.round()).abs() < 1e-6 * r.max(1.0)
 }
 
+/// The median of `values` (the mean of the middle two for an even count; 0 for none).
+///
+/// ```
+/// assert_eq!(learning::noise::median(&[3.0, 1.0, 2.0]), 2.0);
+/// assert_eq!(learning::noise::median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
+/// ```
+pub fn median(values: &[f64]) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let mut s = values.to_vec();
+    s.sort_by(f64::total_cmp);
+    let m = s.len() / 2;
+    if s.len() % 2 == 1 {
+        s[m]
+    } else {
+        0.5 * (s[m - 1] + s[m])
+    }
+}
+
 /// The standard normal density.
 fn normal_pdf(z: f64) -> f64 {
     (-0.5 * z * z).exp() / (std::f64::consts::TAU).sqrt()

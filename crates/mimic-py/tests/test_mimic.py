@@ -67,10 +67,9 @@ def test_observe_many_is_observe_sample_by_sample():
     assert a.phase in ("tuning", "converged")
 
 
-def test_a_learner_copies_a_teacher_scipy_integrated():
-    order, eps = [1, 4, 6, 2, 5, 3], 1e-4
+def scipy_teacher(order, alpha, eps, periods):
+    """The teacher's x(t) integrated by SciPy, sampled every 0.05 model units: (t, X)."""
     n = len(order)
-    alpha = np.array([0.3, 0.55, 0.4, 0.7, 0.25, 0.6])
     pred = {order[(k + 1) % n] - 1: order[k] - 1 for k in range(n)}
     rho = np.full((n, n), 2.0)
     for i in range(n):
@@ -78,12 +77,19 @@ def test_a_learner_copies_a_teacher_scipy_integrated():
         rho[i, pred[i]] = alpha[pred[i]]
     x0 = np.full(n, eps)
     x0[0] = 1 - (n - 1) * eps
-    t_end = 12 * mimic.durations(order, list(alpha), eps)["period"]
+    t_end = periods * mimic.durations(order, list(alpha), eps)["period"]
     sol = solve_ivp(lambda _, x: x * (1 - rho @ x) + eps, (0, t_end), x0, method="DOP853",
                     rtol=1e-10, atol=1e-14, dense_output=True)
     t = np.arange(0.05, t_end, 0.05)
+    return t, sol.sol(t).T
+
+
+def test_a_learner_copies_a_teacher_scipy_integrated():
+    order, eps = [1, 4, 6, 2, 5, 3], 1e-4
+    n = len(order)
+    alpha = np.array([0.3, 0.55, 0.4, 0.7, 0.25, 0.6])
     learner = mimic.Learner(eps, [1.0] * n)
-    learner.observe_many(t, sol.sol(t).T)
+    learner.observe_many(*scipy_teacher(order, alpha, eps, 12))
     assert learner.order == order
     assert learner.iterations <= n - 1
     assert np.abs(learner.gamma - alpha).max() < 1e-3
@@ -95,19 +101,8 @@ def test_a_learner_copies_a_teacher_through_proportional_noise():
     order, eps = [1, 5, 3, 7, 2, 6, 4], 1e-4
     n = len(order)
     alpha = np.array([0.35, 0.6, 0.45, 0.7, 0.3, 0.55, 0.5])
-    pred = {order[(k + 1) % n] - 1: order[k] - 1 for k in range(n)}
-    rho = np.full((n, n), 2.0)
-    for i in range(n):
-        rho[i, i] = 1.0
-        rho[i, pred[i]] = alpha[pred[i]]
-    x0 = np.full(n, eps)
-    x0[0] = 1 - (n - 1) * eps
-    t_end = 30 * mimic.durations(order, list(alpha), eps)["period"]
-    sol = solve_ivp(lambda _, x: x * (1 - rho @ x) + eps, (0, t_end), x0, method="DOP853",
-                    rtol=1e-10, atol=1e-14, dense_output=True)
-    t = np.arange(0.05, t_end, 0.05)
+    t, X = scipy_teacher(order, alpha, eps, 30)
     rng = np.random.default_rng(3)
-    X = sol.sol(t).T
     X = X * (1 + 0.005 * rng.standard_normal(X.shape))
     learner = mimic.Learner(eps, [1.0] * n)
     learner.observe_many(t, X)

@@ -713,17 +713,7 @@ fn cycle(runs: &[(usize, f64, f64)], classes: &[LookAlike], n: usize) -> Result<
         let r = complete[i];
         seen[p].push(r.2 - r.1);
     }
-    let mean: Vec<f64> = seen
-        .iter_mut()
-        .map(|v| {
-            v.sort_by(f64::total_cmp);
-            match v.len() {
-                0 => 0.0,
-                k if k % 2 == 1 => v[k / 2],
-                k => 0.5 * (v[k / 2 - 1] + v[k / 2]),
-            }
-        })
-        .collect();
+    let mean: Vec<f64> = seen.iter().map(|v| engine::rhythm::median(v)).collect();
     // Positions → motifs: the k-th position of a class gets its k-th motif; a class with more
     // motifs than positions splits its longest positions evenly.
     let mut slots: Vec<(usize, f64, usize)> = Vec::new(); // (position, share of its duration, motif)
