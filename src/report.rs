@@ -141,8 +141,33 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)]) -> String {
         row(
             &mut t,
             "learner durations (s)",
-            or_dash(l.durations_s.as_ref(), |d| list(d, 4)),
+            format!(
+                "{} (α from the {})",
+                or_dash(l.durations_s.as_ref(), |d| list(d, 4)),
+                l.alpha_from
+            ),
         );
+        let noise = &l.noise;
+        if noise.additive > 0.0 || noise.proportional > 0.0 {
+            row(
+                &mut t,
+                "sensor noise estimated",
+                format!(
+                    "σ(x) = √({}² + ({}·x)²){}{}",
+                    number(noise.additive),
+                    number(noise.proportional),
+                    if noise.clipped_at_zero {
+                        ", clipped at zero"
+                    } else {
+                        ""
+                    },
+                    noise.quantum.map_or(String::new(), |q| format!(
+                        ", quantised in steps of {}",
+                        number(q)
+                    ))
+                ),
+            );
+        }
         row(
             &mut t,
             "duration errors (relative)",
