@@ -178,7 +178,8 @@ pub struct HeardRecording {
     /// The cycle heard, 1-based, written from the lowest motif.
     pub order: Vec<usize>,
     /// On-time per motif (motif 1 first), s: the median over the cycles kept where `rhythm`
-    /// is given, the mean otherwise.
+    /// is given; otherwise what the backend estimates (a path: the median per position of its
+    /// cycle).
     pub durations_s: Vec<f64>,
     /// The take's rhythm: cycles set aside, out-of-cycle hand-overs, spreads, tempo drift
     /// (`None` where the backend segments otherwise).

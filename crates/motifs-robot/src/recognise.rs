@@ -228,11 +228,19 @@ pub fn recognise(file: &Path, cfg: &RobotConfig) -> Result<HeardRecording, Strin
     let (order, durations_s, segments) =
         cycle(&runs, &classes, cfg.motifs.len()).map_err(|m| format!("{name}: {m}"))?;
     let picture = seen_picture(&t, &turn, &classes, &segments, cfg.motifs.len());
+    // The take's rhythm over the motifs read: cycles set aside, spreads, drift. Where it reads
+    // the same cycle, its medians over the cycles kept are the durations.
+    let rhythm = engine::rhythm::rhythm(&segments, cfg.motifs.len())
+        .ok()
+        .filter(|r| r.order == order);
+    let durations_s = rhythm
+        .as_ref()
+        .map_or(durations_s, |r| r.durations_s.clone());
     Ok(HeardRecording {
         file: file.to_path_buf(),
         order,
         durations_s,
-        rhythm: None,
+        rhythm,
         trace: wlc::ActivityTrace::default(),
         frame_rate_hz: 1.0 / h,
         segments,
