@@ -3,7 +3,8 @@ random teachers whose wiring and durations (every motif within 2 % of the clean 
 learns from an activity that SciPy integrated and a sensor model corrupted
 (tests/activity/noisy_teacher.py; none of it is mimic code).
 
-    python3 benches/tolerance.py [--teachers 20] [--out target/tolerance] [--grid full|quick]
+    python3 benches/tolerance.py [--teachers 20] [--out target/tolerance] [--grid full|quick] [--jobs N]
+                                [--kinds proportional,additive,quantised,flicker]
 
 Needs numpy and scipy (benches/tolerance.sh makes a virtual environment) and a release build of
 mimic (MIMIC=path, default target/release/mimic). Writes tolerance.csv (one row per teacher:
@@ -11,7 +12,9 @@ the noise added, the noise the learner estimated, the iterations, the worst dura
 and prints the table as Markdown.
 """
 import argparse
+import csv
 import json
+import multiprocessing
 import os
 import subprocess
 import sys
@@ -27,8 +30,8 @@ GRIDS = {
             ("additive", [0.01, 0.03, 0.05]),
             ("quantised", [2.0 ** -12, 2.0 ** -8]),
             ("flicker", [0.01, 0.03])],
-        13: [("proportional", [0.01, 0.02]),
-             ("additive", [0.01, 0.03]),
+        13: [("proportional", [0.02]),
+             ("additive", [0.03]),
              ("quantised", [2.0 ** -12]),
              ("flicker", [0.03])],
     },
@@ -38,7 +41,10 @@ GRIDS = {
 }
 
 
-def one(n, kind, level, seed, mimic, work):
+def one(args):
+    n, kind, level, seed, mimic, root = args
+    work = os.path.join(root, f"{n}-{kind}-{level}-{seed}")
+    os.makedirs(work, exist_ok=True)
     csv = os.path.join(work, "x.csv")
     periods = 12 if n <= 7 else 20
     truth = json.loads(subprocess.check_output(
@@ -83,24 +89,30 @@ def main():
     ap.add_argument("--teachers", type=int, default=20)
     ap.add_argument("--out", default=os.path.join(ROOT, "target", "tolerance"))
     ap.add_argument("--grid", default="full", choices=sorted(GRIDS))
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--kinds", default="", help="only these noise kinds (comma-separated)")
     a = ap.parse_args()
     mimic = os.environ.get("MIMIC", os.path.join(ROOT, "target", "release", "mimic"))
     os.makedirs(a.out, exist_ok=True)
     rows = []
-    with tempfile.TemporaryDirectory() as work:
+    with tempfile.TemporaryDirectory() as work, multiprocessing.Pool(a.jobs) as pool:
         for n, kinds in GRIDS[a.grid].items():
             for kind, levels in kinds:
+                if a.kinds and kind not in a.kinds.split(","):
+                    continue
                 for level in levels:
-                    batch = [one(n, kind, level, seed, mimic, work)
-                             for seed in range(1, a.teachers + 1)]
+                    batch = pool.map(one, [(n, kind, level, seed, mimic, work)
+                                           for seed in range(1, a.teachers + 1)])
                     rows.extend(batch)
                     ok = sum(learned(r) for r in batch)
                     print(f"n {n} {kind} {level:g}: {ok}/{len(batch)}", file=sys.stderr)
-    keys = list(rows[0].keys() - {"error"}) + ["error"]
-    with open(os.path.join(a.out, "tolerance.csv"), "w") as f:
-        f.write(",".join(keys) + "\n")
+    keys = ["n", "kind", "level", "seed", "exit", "wiring", "iterations", "worst_duration_error",
+            "additive_est", "proportional_est", "clipped_est", "alpha_from", "error"]
+    with open(os.path.join(a.out, "tolerance.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(keys)
         for r in rows:
-            f.write(",".join(json.dumps(r.get(k)) for k in keys) + "\n")
+            w.writerow(["" if r.get(k) is None else r.get(k) for k in keys])
     print("| n | noise | level | learned | wiring | worst duration error (median) | noise estimated (median) |")
     print("|---|---|---|---|---|---|---|")
     groups = {}

@@ -227,9 +227,9 @@ impl NoiseEstimator {
             let z0 = normal_quantile(zero_share);
             let denom = Z75 - z0;
             let fit = (q75 > 0.0 && denom > 0.05).then(|| q75 / denom);
-            // Zeros of a quantised sensor whose noise is within a few steps are its rounding
-            // of quiet neurons to 0, not noise cut off at zero: nothing to replace.
-            let rounding = quantum.is_some_and(|q| fit.is_some_and(|a| a < 4.0 * q));
+            // Zeros of a quantised sensor whose quiet readings stay within a few steps of 0
+            // are its rounding of quiet neurons, not noise cut off at zero: nothing to replace.
+            let rounding = quantum.is_some_and(|q| q75 < 3.0 * q);
             if let (Some(fit), false) = (fit, rounding) {
                 a = fit;
                 censored_sd = fit;
