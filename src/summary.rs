@@ -154,6 +154,12 @@ pub struct LearnerSummary {
 
 /// `learner.noise` in `summary.json`: the sensor's noise σ²(x) = a² + b²x² as the learner
 /// estimated it ([`learning::NoiseModel`]).
+///
+/// ```
+/// let m = learning::NoiseModel { additive: 0.03, clipped: true, ..Default::default() };
+/// let s = mimic::summary::NoiseSummary::from(m);
+/// assert!(s.clipped_at_zero && s.additive == 0.03);
+/// ```
 #[derive(Debug, Clone, Serialize)]
 pub struct NoiseSummary {
     /// a: the standard deviation at x = 0 (quantisation included).

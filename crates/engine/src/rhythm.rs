@@ -238,6 +238,16 @@ pub fn rhythm(segments: &[HeardSegment], n: usize) -> Result<Rhythm, String> {
 impl Rhythm {
     /// Two charts of the take: each cycle's period with the set-aside cycles marked and the
     /// drift's trend, and each motif's on-times over the cycles kept with its median.
+    ///
+    /// ```
+    /// use engine::plugin::HeardSegment;
+    /// let segs: Vec<HeardSegment> = (0..20)
+    ///     .map(|k| HeardSegment { motif: k % 3, start_s: k as f64, end_s: k as f64 + 1.0 })
+    ///     .collect();
+    /// let charts = engine::rhythm::rhythm(&segs, 3).unwrap().charts();
+    /// assert_eq!(charts.len(), 2);
+    /// assert_eq!(charts[1].series.len(), 6); // each motif's on-times and its median
+    /// ```
     pub fn charts(&self) -> Vec<crate::plot::Chart> {
         use crate::plot::{Chart, Series, color};
         let n = self.durations_s.len();

@@ -338,6 +338,24 @@ impl Learner {
     /// between confirmed onsets (model units); `None` until every neuron has shown two. Full
     /// observations only. The crossings that date them are set by two O(1) readings, so they
     /// hold far less of a sensor's noise than γ, which integrates it (see `DESIGN.md`).
+    ///
+    /// ```
+    /// let mut l = learning::Learner::new(learning::LearnerConfig::new(1e-4, vec![0.5; 3])).unwrap();
+    /// // Three neurons taking turns, 1, 2 and 3 time units each, for three periods.
+    /// let mut t = 0.0;
+    /// for _ in 0..3 {
+    ///     for (j, on) in [1.0, 2.0, 3.0].into_iter().enumerate() {
+    ///         for _ in 0..(on * 10.0) as usize {
+    ///             let mut x = [0.01; 3];
+    ///             x[j] = 0.98;
+    ///             l.observe(t, &x).unwrap();
+    ///             t += 0.1;
+    ///         }
+    ///     }
+    /// }
+    /// let d = l.observed_durations().unwrap();
+    /// assert!((d[1] - 2.0).abs() < 0.11 && (d[2] - 3.0).abs() < 0.11, "{d:?}");
+    /// ```
     pub fn observed_durations(&self) -> Option<Vec<f64>> {
         let on = &self.sensor.on_times;
         on.iter().all(|v| v.len() >= 2).then(|| {
@@ -348,6 +366,11 @@ impl Learner {
     }
 
     /// The edge thresholds in force at the end of the last interval, per edge.
+    ///
+    /// ```
+    /// let l = learning::Learner::new(learning::LearnerConfig::new(1e-4, vec![0.5; 3])).unwrap();
+    /// assert_eq!(l.thresholds(), &[1e-6; 3]); // the noise-free level until an interval ends
+    /// ```
     pub fn thresholds(&self) -> &[f64] {
         &self.sensor.thresholds
     }

@@ -11,7 +11,9 @@
 //!   a sample give `a`, unless the sensor clips at zero. A clipped reading is 0 with
 //!   probability `Φ(−μ/a)` for a neuron at level μ, so when zeros are common among the quiet
 //!   readings (≥ [`CLIP_SHARE`]) `a` and μ come from a censored-normal fit instead: the share of
-//!   zeros `P0` and the 75th percentile `q75` give `μ = −a Φ⁻¹(P0)`, `a = q75 / (z75 − Φ⁻¹(P0))`.
+//!   zeros `P0` and the 75th percentile `q75` give `μ = −a Φ⁻¹(P0)`, `a = q75 / (z75 − Φ⁻¹(P0))`
+//!   — unless the quiet readings hold still (their third differences, 0.46a for clipped white
+//!   noise, below 0.2a) or stay within three steps of a quantised sensor's 0.
 //! - **Quantisation**: readings that are all integer multiples of one step q (an 8- or 16-bit
 //!   sensor) add `q²/12` to a².
 //!
@@ -199,7 +201,12 @@ impl NoiseEstimator {
             let h = &mut self.last[i];
             *h = [v, h[0], h[1]];
         }
-        self.readings.push(x[self.samples % n]);
+        // Every reading of the frame: a slow signal whose frames are skipped while they hold
+        // steps by one grid point per frame, so readings of one neuron every few frames would
+        // all share a residue of the grid and hide its step.
+        for &v in x {
+            self.readings.push(v);
+        }
         self.tops = [top, self.tops[0], self.tops[1], self.tops[2]];
         self.samples += 1;
     }
@@ -230,7 +237,11 @@ impl NoiseEstimator {
             // Zeros of a quantised sensor whose quiet readings stay within a few steps of 0
             // are its rounding of quiet neurons, not noise cut off at zero: nothing to replace.
             let rounding = quantum.is_some_and(|q| q75 < 3.0 * q);
-            if let (Some(fit), false) = (fit, rounding) {
+            // Clipped white noise keeps its sample-to-sample scatter (the third differences of
+            // max(0, η) give 0.46 of η's σ); zeros beside quiet readings that hold still are
+            // a level, not noise cut off at zero.
+            let scattered = fit.is_some_and(|a| d3_sd > 0.2 * a);
+            if let (Some(fit), false, true) = (fit, rounding, scattered) {
                 a = fit;
                 censored_sd = fit;
                 quiet_level = -fit * z0;
