@@ -31,7 +31,14 @@ fn or_dash<T>(v: Option<T>, show: impl Fn(T) -> String) -> String {
 
 /// A number in plain text: 4 significant digits, scientific only when very large or small.
 fn number(v: f64) -> String {
-    if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
+    // log10 of 0 is −∞, whose count of digits would overflow.
+    if v == 0.0 {
+        return "0".into();
+    }
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    if v.abs() < 1e-3 || v.abs() >= 1e5 {
         format!("{v:.3e}")
     } else {
         let decimals = (3 - v.abs().log10().floor() as i32).max(0) as usize;
@@ -272,6 +279,9 @@ mod tests {
         assert_eq!(number(0.0004971234), "4.971e-4");
         assert_eq!(number(5.0), "5");
         assert_eq!(number(12.25), "12.25");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(-0.0), "0");
+        assert_eq!(number(f64::NAN), "NaN");
         assert_eq!(or_dash(None::<f64>, number), "—");
     }
 }
