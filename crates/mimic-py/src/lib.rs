@@ -353,7 +353,10 @@ impl Learner {
     #[getter]
     fn noise<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let summary = app::summary::NoiseSummary::from(self.inner.noise());
-        to_py(py, &serde_json::to_value(summary).map_err(|e| PyValueError::new_err(e.to_string()))?)
+        to_py(
+            py,
+            &serde_json::to_value(summary).map_err(|e| PyValueError::new_err(e.to_string()))?,
+        )
     }
 
     /// The teacher's on-times as observed, the median per motif (model units; `None` until
