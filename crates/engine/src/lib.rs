@@ -29,6 +29,7 @@ pub mod config;
 pub mod conformance;
 pub mod error;
 pub mod layout;
+pub mod live;
 pub mod observation;
 pub mod observer;
 pub mod output;

@@ -38,17 +38,20 @@ pub enum StopReason {
     EndOfRecording,
     /// Someone raised the run's interrupt flag (Ctrl-C); the run stopped at that sample.
     Interrupted,
+    /// A live stream ended (its input closed, or it was unusable).
+    EndOfStream,
 }
 
 impl StopReason {
     /// The name written in summaries: `periods_done`, `converged`, `end_of_recording`,
-    /// `interrupted`.
+    /// `interrupted`, `end_of_stream`.
     pub fn name(self) -> &'static str {
         match self {
             Self::PeriodsDone => "periods_done",
             Self::Converged => "converged",
             Self::EndOfRecording => "end_of_recording",
             Self::Interrupted => "interrupted",
+            Self::EndOfStream => "end_of_stream",
         }
     }
 }

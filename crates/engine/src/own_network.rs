@@ -49,6 +49,32 @@ impl OwnNetwork {
         })
     }
 
+    /// A network of successors `sigma` (0-based) and couplings `alpha`, its first neuron on at
+    /// model time `t0` (a teacher re-made from what was seen, [`crate::live`]).
+    ///
+    /// ```
+    /// let mut net = engine::OwnNetwork::started(&[1, 2, 0], &[0.5; 3], 1e-4, 10.0).unwrap();
+    /// net.follow(40.0, &[1, 2, 0], &[0.5; 3]).unwrap();
+    /// assert!(net.y().iter().all(|v| *v > 0.0 && *v <= 1.0 + 1e-4));
+    /// ```
+    ///
+    /// # Errors
+    /// A wiring that is not a permutation, couplings that are not positive, a bad ε.
+    pub fn started(sigma: &[usize], alpha: &[f64], epsilon: f64, t0: f64) -> Result<Self> {
+        let net = Network::new(
+            Pathway::from_successors(sigma.to_vec())?,
+            Couplings::learner(alpha.to_vec())?,
+            epsilon,
+        )?;
+        let y0 = initial_state(sigma.len(), 0, epsilon);
+        Ok(Self {
+            solver: Solver::new(net, t0, &y0, Tolerances::default())?,
+            sigma: sigma.to_vec(),
+            epsilon,
+            restarts: 0,
+        })
+    }
+
     /// Integrate up to model time `t` under the wiring `sigma` and couplings `gamma`.
     ///
     /// # Errors

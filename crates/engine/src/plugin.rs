@@ -74,6 +74,21 @@ pub trait Backend: Debug + Send + Sync {
         None
     }
 
+    /// A sensor for `mimic live`: what reads a live stream of this backend's behaviour.
+    /// `input` is the config's `teacher.live` (e.g. `"poses"`, `"pcm"`), `pcm_rate_hz` its
+    /// audio rate. Default: `None`, the backend reads no live stream of that kind.
+    ///
+    /// # Errors
+    /// Motifs the sensor cannot recognise (in words).
+    fn live_sensor(
+        &self,
+        input: &str,
+        pcm_rate_hz: Option<f64>,
+    ) -> Option<Result<Box<dyn crate::live::LiveSensor>, String>> {
+        let _ = (input, pcm_rate_hz);
+        None
+    }
+
     /// A live device for `mimic drive`: turns the activity into the command a real device
     /// would be sent, tick by tick. Default: `None`, the backend has no live mode.
     fn live(&self) -> Option<Box<dyn LiveDevice>> {

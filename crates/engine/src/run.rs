@@ -3,6 +3,7 @@
 
 use crate::clock::Clock;
 use crate::error::{EngineError, Result};
+use crate::live::Availability;
 use crate::observation::Observation;
 use crate::observer::{Observer, Outcome, Sample, StopReason};
 use crate::own_network::OwnNetwork;
@@ -243,7 +244,7 @@ impl<'a> Run<'a> {
         let last = match (self.last_index, self.teacher.frames()) {
             (Some(k), _) => Some(k),
             (None, Some(frames)) => Some(frames.saturating_sub(1)),
-            (None, None) if self.stop_when.is_some() => None,
+            (None, None) if self.stop_when.is_some() || self.teacher.is_live() => None,
             (None, None) => return Err(EngineError::Endless),
         };
         let mut own = match (&self.learner, self.own_network) {
@@ -272,7 +273,7 @@ impl<'a> Run<'a> {
         }
         let scale = self.clock.seconds_per_unit();
         let mut x = vec![0.0; n];
-        let mut seen = vec![0.0; n];
+        let mut observed = vec![0.0; n];
         let mut y = vec![0.0; n];
         let mut tick_x = vec![0.0; n];
         let mut tick_y = vec![0.0; n];
@@ -286,6 +287,7 @@ impl<'a> Run<'a> {
         let mut k = self.clock.first_index();
         let mut processed = 0usize;
         let mut t_end_s = 0.0;
+        let mut in_gap = false;
         loop {
             if last.is_some_and(|l| k > l) {
                 if self.teacher.frames().is_some() && self.last_index.is_none() {
@@ -294,6 +296,21 @@ impl<'a> Run<'a> {
                 break;
             }
             let (t_s, t) = (self.clock.seconds(k), self.clock.model(k));
+            let seen = match self.teacher.ready(t_s) {
+                Availability::Ended => {
+                    let interrupted = self
+                        .interrupt
+                        .as_ref()
+                        .is_some_and(|f| f.load(Ordering::Relaxed));
+                    stop = if interrupted {
+                        StopReason::Interrupted
+                    } else {
+                        StopReason::EndOfStream
+                    };
+                    break;
+                }
+                a => a,
+            };
             // Backend ticks strictly before this observation, in time order across backends.
             while let Some(i) = earliest_due(&self.slots, t_s) {
                 let tick_s = self.slots[i].next_s();
@@ -318,18 +335,29 @@ impl<'a> Run<'a> {
             }
             self.teacher.activity(t_s, t, &mut x)?;
             if let Some(learner) = self.learner.as_mut() {
-                self.observation.apply(&x, &mut seen);
-                if let Some(report) = learner.observe(t, &seen)? {
-                    for o in self.observers.iter_mut() {
-                        o.interval(&report, learner);
+                self.observation.apply(&x, &mut observed);
+                match seen {
+                    Availability::Fresh => {
+                        in_gap = false;
+                        if let Some(report) = learner.observe(t, &observed)? {
+                            for o in self.observers.iter_mut() {
+                                o.interval(&report, learner);
+                            }
+                        }
                     }
+                    // A live stream's gap: the learner holds, its network acts on.
+                    Availability::Gap if !in_gap => {
+                        in_gap = true;
+                        learner.gap();
+                    }
+                    _ => {}
                 }
                 if let Some(o) = own.as_mut() {
                     o.follow(t, learner.sigma(), learner.gamma())?;
                     o.y_into(&mut y);
                 }
             } else {
-                seen.copy_from_slice(&x);
+                observed.copy_from_slice(&x);
             }
             // Ticks that fall on this very instant see the observation's x and y.
             for slot in self.slots.iter_mut() {
@@ -359,7 +387,7 @@ impl<'a> Run<'a> {
                 t_s,
                 t,
                 x: &x,
-                observed: &seen,
+                observed: &observed,
                 sparse: None,
                 y: own.as_ref().map(|_| y.as_slice()),
                 learner: self.learner.as_ref(),

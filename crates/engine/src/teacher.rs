@@ -17,12 +17,14 @@ use wlc::{
 /// teacher.activity(0.0, 0.0, &mut x).unwrap();
 /// assert_eq!(wlc::argmax(&x), 0);
 /// ```
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub enum TeacherSource {
     /// A network integrated as the run goes; every switch located on its dense output.
     Network(Box<NetworkTeacher>),
     /// A recorded activity, held at each frame until the next.
     Recorded(RecordedActivity),
+    /// A stream read as it comes ([`crate::live`]).
+    Live(Box<crate::live::LiveTeacher>),
 }
 
 /// A simulated teacher.
@@ -193,6 +195,7 @@ impl TeacherSource {
         match self {
             Self::Network(t) => t.solver.len(),
             Self::Recorded(r) => r.trace.x.first().map_or(0, Vec::len),
+            Self::Live(l) => l.len(),
         }
     }
 
@@ -206,6 +209,7 @@ impl TeacherSource {
         match self {
             Self::Network(t) => t.first_winner,
             Self::Recorded(r) => r.trace.x.first().map_or(0, |x| wlc::argmax(x)),
+            Self::Live(_) => 0,
         }
     }
 
@@ -223,8 +227,23 @@ impl TeacherSource {
                 let k = ((t_s * r.rate_hz + 1e-9).floor() as usize).min(r.trace.x.len() - 1);
                 out.copy_from_slice(&r.trace.x[k]);
             }
+            Self::Live(l) => l.activity(t_s, t, out),
         }
         Ok(())
+    }
+
+    /// Whether the learner has something to watch at `t_s`: always for a network or a
+    /// recording; a live stream waits here until it covers `t_s` ([`crate::live`]).
+    pub fn ready(&mut self, t_s: f64) -> crate::live::Availability {
+        match self {
+            Self::Live(l) => l.ready(t_s),
+            _ => crate::live::Availability::Fresh,
+        }
+    }
+
+    /// True for a live stream.
+    pub fn is_live(&self) -> bool {
+        matches!(self, Self::Live(_))
     }
 
     /// True for a network integrated on its active set: [`TeacherSource::sparse_activity`]
@@ -273,7 +292,7 @@ impl TeacherSource {
     /// Frames in a recording (`None` for a network: it plays for ever).
     pub fn frames(&self) -> Option<usize> {
         match self {
-            Self::Network(_) => None,
+            Self::Network(_) | Self::Live(_) => None,
             Self::Recorded(r) => Some(r.trace.x.len()),
         }
     }
@@ -290,7 +309,7 @@ impl TeacherSource {
                     ..*s
                 })
                 .collect(),
-            Self::Recorded(_) => Vec::new(),
+            Self::Recorded(_) | Self::Live(_) => Vec::new(),
         }
     }
 }

@@ -128,6 +128,8 @@ pub struct Learner {
     events: Vec<IterationReport>,
     intervals: usize,
     interval_start: f64,
+    // A gap in the observations cut the interval under way: it is not judged.
+    interval_cut: bool,
     kappa: Option<f64>,
     last_fits: Option<Vec<EdgeFit>>,
     iterations: Option<usize>,
@@ -207,6 +209,7 @@ impl Learner {
             events: Vec::new(),
             intervals: 0,
             interval_start: 0.0,
+            interval_cut: false,
             kappa: None,
             last_fits: None,
             iterations: None,
@@ -411,6 +414,27 @@ impl Learner {
         self.config.initial_order.as_ref().map_or(0, |o| o[0])
     }
 
+    /// The observations stopped for a while (a live sensor's gap) and resume with the next
+    /// [`Learner::observe`]: nothing is integrated across the gap (the timing rule starts
+    /// afresh at the next sample), and the interval under way is cut: its sums miss the gap, so
+    /// it is not judged but restarted at the next reference onset (a rewiring iteration is not
+    /// spent on it).
+    ///
+    /// ```
+    /// use learning::{Learner, LearnerConfig};
+    /// let mut learner = Learner::new(LearnerConfig::new(1e-4, vec![0.5; 3])).unwrap();
+    /// learner.observe(0.0, &[0.9, 0.05, 0.05]).unwrap();
+    /// learner.gap();
+    /// // The next sample is 100 units later: no step of 100 units is integrated.
+    /// learner.observe(100.0, &[0.05, 0.9, 0.05]).unwrap();
+    /// assert_eq!(learner.gamma(), &[0.5, 0.5, 0.5]);
+    /// ```
+    pub fn gap(&mut self) {
+        self.timing.forget_last();
+        self.interval_cut = true;
+        self.sensor.last_onset = None;
+    }
+
     /// Feed one observation `x` of the teacher at time `t` (model units, increasing). Returns
     /// the report of an interval that ended with this sample.
     ///
@@ -586,6 +610,13 @@ impl Learner {
             self.refresh_noise();
         }
         let gamma = self.timing.gamma().to_vec();
+        if std::mem::take(&mut self.interval_cut) && self.phase != Phase::Warmup {
+            self.sensor.expected.finish();
+            self.noise.clear();
+            self.interval_start = t;
+            self.regression.start(&gamma);
+            return None;
+        }
         if self.phase == Phase::Warmup {
             self.sensor.expected.finish();
             self.noise.clear();

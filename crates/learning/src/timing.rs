@@ -202,6 +202,19 @@ impl TimingRule {
         &self.gamma
     }
 
+    /// Forget the last observation: the next one starts the rule afresh, as the first did
+    /// (nothing is integrated between the two).
+    ///
+    /// ```
+    /// let mut rule = learning::TimingRule::new(vec![0.3; 3], 1e-4);
+    /// rule.observe(&[1, 2, 0], 0.0, &[0.9, 0.1, 0.01]);
+    /// rule.forget_last();
+    /// assert_eq!(rule.last_t(), None);
+    /// ```
+    pub fn forget_last(&mut self) {
+        self.last = None;
+    }
+
     /// Time of the last observation.
     pub fn last_t(&self) -> Option<f64> {
         self.last.as_ref().map(|s| s.0)

@@ -21,6 +21,7 @@
 pub mod config;
 pub mod decode;
 pub mod listen;
+pub mod live;
 pub mod stage;
 pub mod synth;
 pub mod templates;

@@ -71,6 +71,92 @@ fn signatures(sounds: &[Sound], nyquist: f64) -> Result<Vec<Vec<(f64, f64)>>, Li
         .collect()
 }
 
+/// The per-frame estimate: one frame of audio (100 ms, Blackman–Harris windowed) into each
+/// motif's amplitude, the least-squares combination of its partials' Goertzel amplitudes.
+///
+/// ```
+/// use motifs_audio::listen::FrameListener;
+/// use motifs_audio::{Sound, Waveform};
+/// let sounds = vec![Sound::tone(330.0, Waveform::Sine, 8000.0), Sound::tone(440.0, Waveform::Sine, 8000.0)];
+/// let listener = FrameListener::new(&sounds, 16000.0).unwrap();
+/// let frame: Vec<f32> = (0..listener.len())
+///     .map(|k| (0.5 * (std::f64::consts::TAU * 440.0 * k as f64 / 16000.0).sin()) as f32)
+///     .collect();
+/// let mut x = vec![0.0; 2];
+/// listener.estimate(&frame, &mut x);
+/// assert!(x[0] < 0.02 && (x[1] - 0.5 / 0.8).abs() < 0.05, "{x:?}");
+/// ```
+#[derive(Debug, Clone)]
+pub struct FrameListener {
+    signatures: Vec<Vec<(f64, f64)>>,
+    window: Vec<f64>,
+    unit: f64,
+    rate: f64,
+    hop: usize,
+}
+
+impl FrameListener {
+    /// A listener for `sounds` at `rate` Hz.
+    ///
+    /// # Errors
+    /// A motif without partials (noise, clip).
+    pub fn new(sounds: &[Sound], rate: f64) -> Result<Self, ListenError> {
+        let signatures = signatures(sounds, 0.5 * rate)?;
+        let len = ((FRAME_S * rate).round() as usize).max(1);
+        let window: Vec<f64> = (0..len)
+            .map(|i| {
+                // 4-term Blackman–Harris: side lobes below −92 dB.
+                let a = std::f64::consts::TAU * i as f64 / len as f64;
+                0.35875 - 0.48829 * a.cos() + 0.14128 * (2.0 * a).cos()
+                    - 0.01168 * (3.0 * a).cos()
+            })
+            .collect();
+        // A unit sine through this window gives Goertzel amplitude Σw/2.
+        let unit = window.iter().sum::<f64>() / 2.0;
+        Ok(Self {
+            signatures,
+            window,
+            unit,
+            rate,
+            hop: ((HOP_S * rate).round() as usize).max(1),
+        })
+    }
+
+    /// Samples per frame.
+    pub fn len(&self) -> usize {
+        self.window.len()
+    }
+
+    /// Never empty (a frame has at least one sample).
+    pub fn is_empty(&self) -> bool {
+        self.window.is_empty()
+    }
+
+    /// Samples between frames.
+    pub fn hop(&self) -> usize {
+        self.hop
+    }
+
+    /// Each motif's amplitude in `frame` (at least [`FrameListener::len`] samples; the first
+    /// that many are read) into `x`.
+    pub fn estimate(&self, frame: &[f32], x: &mut [f64]) {
+        let windowed: Vec<f64> = frame
+            .iter()
+            .zip(&self.window)
+            .map(|(&s, &w)| f64::from(s) * w)
+            .collect();
+        for (o, partials) in x.iter_mut().zip(&self.signatures) {
+            // Least squares: amplitude a with measured A_k ≈ 0.8 · a · w_k.
+            let (mut num, mut den) = (0.0, 0.0);
+            for &(f, w) in partials {
+                num += w * goertzel(&windowed, f, self.rate) / self.unit;
+                den += w * w;
+            }
+            *o = num / (0.8 * den.max(1e-300));
+        }
+    }
+}
+
 /// The activity estimate x̂(t) of a mono recording at `rate` Hz, one value per motif per hop.
 ///
 /// ```
@@ -91,42 +177,18 @@ pub fn activity(
     rate: f64,
     sounds: &[Sound],
 ) -> Result<ActivityTrace, ListenError> {
-    let sig = signatures(sounds, 0.5 * rate)?;
-    let len = (FRAME_S * rate).round() as usize;
-    let hop = ((HOP_S * rate).round() as usize).max(1);
+    let listener = FrameListener::new(sounds, rate)?;
+    let (len, hop) = (listener.len(), listener.hop());
     if samples.len() < len {
         return Err(ListenError::TooShort {
             seconds: samples.len() as f64 / rate,
         });
     }
-    let window: Vec<f64> = (0..len)
-        .map(|i| {
-            // 4-term Blackman–Harris: side lobes below −92 dB.
-            let a = std::f64::consts::TAU * i as f64 / len as f64;
-            0.35875 - 0.48829 * a.cos() + 0.14128 * (2.0 * a).cos() - 0.01168 * (3.0 * a).cos()
-        })
-        .collect();
-    // A unit sine through this window gives Goertzel amplitude Σw/2.
-    let unit = window.iter().sum::<f64>() / 2.0;
     let mut trace = ActivityTrace::default();
-    let mut frame = vec![0.0; len];
     let mut start = 0;
     while start + len <= samples.len() {
-        for (k, f) in frame.iter_mut().enumerate() {
-            *f = samples[start + k] as f64 * window[k];
-        }
-        let x: Vec<f64> = sig
-            .iter()
-            .map(|partials| {
-                // Least squares: amplitude a with measured A_k ≈ 0.8 · a · w_k.
-                let (mut num, mut den) = (0.0, 0.0);
-                for &(f, w) in partials {
-                    num += w * goertzel(&frame, f, rate) / unit;
-                    den += w * w;
-                }
-                num / (0.8 * den.max(1e-300))
-            })
-            .collect();
+        let mut x = vec![0.0; sounds.len()];
+        listener.estimate(&samples[start..start + len], &mut x);
         trace.t.push((start + len / 2) as f64 / rate);
         trace.x.push(x);
         start += hop;

@@ -66,6 +66,17 @@ impl Backend for AudioConfig {
     fn seen_behaviour(&self) -> Option<&'static str> {
         Some("teacher.wav")
     }
+
+    fn live_sensor(
+        &self,
+        input: &str,
+        pcm_rate_hz: Option<f64>,
+    ) -> Option<Result<Box<dyn engine::live::LiveSensor>, String>> {
+        (input == "pcm").then(|| {
+            crate::live::PcmSensor::of_config(self, pcm_rate_hz.unwrap_or(16000.0))
+                .map(|s| Box::new(s) as Box<dyn engine::live::LiveSensor>)
+        })
+    }
 }
 
 /// A recording of motifs that are not all pitched (clips, noise): recognised by templates
