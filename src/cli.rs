@@ -106,6 +106,30 @@ pub enum Command {
         /// Stop after this many seconds (default: until Ctrl-C or a closed pipe).
         #[arg(long, allow_hyphen_values = true)]
         seconds: Option<f64>,
+        /// Print what a camera sees of the teacher instead of its commands: one pose line
+        /// `{"t": s, "x": m, "y": m, "heading": rad}` per camera frame (the backend's
+        /// camera_rate_hz and camera_noise_m), for `mimic live`.
+        #[arg(long)]
+        poses: bool,
+    },
+    /// Learn while watching: read the teacher from standard input as it comes (`[teacher] live =
+    /// "poses" | "pcm" | "activity"`), act on every sample (the learner's commands as JSON
+    /// lines on stdout), write the run folder at the end of the stream or on Ctrl-C.
+    ///
+    /// Example: mimic drive configs/robot-flower.toml --poses --seconds 400 | mimic live configs/robot-flower-live.toml --clock stream
+    Live {
+        /// The config file (its [teacher] has live = ...).
+        config: PathBuf,
+        /// Whose clock: "wall" (the learner acts in real time) or "stream" (as fast as the
+        /// stream comes: tests, replays).
+        #[arg(long, default_value = "wall")]
+        clock: String,
+        /// Output folder (default: run.out, else out/<config name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No closing line on standard error.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Print the on-times and period of a network as JSON.
     ///
@@ -413,15 +437,41 @@ pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
             learned,
             rate_hz,
             seconds,
+            poses,
         } => crate::drive::drive_command(
             &crate::drive::DriveOptions {
                 config,
                 learned,
                 rate_hz,
                 seconds,
+                poses,
             },
             &registry,
         ),
+        Command::Live {
+            config,
+            clock,
+            out,
+            quiet,
+        } => match clock.as_str() {
+            "wall" | "stream" => crate::live::live_command(
+                &config,
+                &crate::live::LiveOptions {
+                    clock: if clock == "wall" {
+                        engine::live::LiveClock::Wall
+                    } else {
+                        engine::live::LiveClock::Stream
+                    },
+                    out: out.as_deref(),
+                    quiet,
+                },
+                &registry,
+            ),
+            other => Err(crate::error::MimicError::Flag {
+                flag: "--clock",
+                message: format!("{other:?}: allowed \"wall\" or \"stream\""),
+            }),
+        },
         Command::Sweep(args) => sweep_command(args),
     };
     match result {

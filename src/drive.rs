@@ -30,6 +30,8 @@ pub struct DriveOptions {
     pub rate_hz: Option<f64>,
     /// Stop after this many seconds (default: run until stopped).
     pub seconds: Option<f64>,
+    /// Print the camera's poses of the teacher instead of its commands.
+    pub poses: bool,
 }
 
 /// `mimic drive`.
@@ -77,8 +79,25 @@ pub fn drive_command(opts: &DriveOptions, registry: &Registry) -> Result<()> {
     let flag = stop.clone();
     // A second handler cannot be installed in one process; the first one serves.
     let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
+    let camera = if opts.poses {
+        match device.camera() {
+            Some(c) => Some(c),
+            None => {
+                return Err(MimicError::Flag {
+                    flag: "--poses",
+                    message: format!(
+                        "{}: its backend has no camera (the robot has)",
+                        cfg.path.display()
+                    ),
+                });
+            }
+        }
+    } else {
+        None
+    };
     let mut live = Live {
         device,
+        camera,
         out: std::io::stdout().lock(),
         start: Instant::now(),
         stop: stop.clone(),
@@ -152,6 +171,7 @@ fn learned_config(dir: &Path, registry: &Registry) -> Result<Config> {
 /// Writes each tick's line at its wall-clock time.
 struct Live<'a> {
     device: Box<dyn LiveDevice>,
+    camera: Option<Box<dyn engine::plugin::LiveCamera>>,
     out: std::io::StdoutLock<'a>,
     start: Instant,
     stop: Arc<AtomicBool>,
@@ -162,7 +182,7 @@ struct Live<'a> {
 impl Live<'_> {
     /// The stopping line, unless the reader has gone.
     fn finish(&mut self) {
-        if !self.closed {
+        if !self.closed && self.camera.is_none() {
             let line = format!("{{\"t\": {}, {}}}\n", self.t, self.device.stop());
             let _ = self.out.write_all(line.as_bytes());
             let _ = self.out.flush();
@@ -175,7 +195,13 @@ impl Observer for Live<'_> {
         if self.closed {
             return;
         }
-        let line = format!("{{\"t\": {}, {}}}\n", s.t_s, self.device.command(s.x));
+        let line = match &mut self.camera {
+            Some(c) => match c.see(s.x, s.t_s) {
+                Some(fields) => format!("{{\"t\": {}, {fields}}}\n", s.t_s),
+                None => return,
+            },
+            None => format!("{{\"t\": {}, {}}}\n", s.t_s, self.device.command(s.x)),
+        };
         // Absolute deadlines: no drift however long the drive.
         let due = self.start + Duration::from_secs_f64(s.t_s);
         if let Some(wait) = due.checked_duration_since(Instant::now()) {

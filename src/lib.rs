@@ -31,6 +31,7 @@ pub mod drive;
 pub mod error;
 pub mod figures;
 pub mod learned;
+pub mod live;
 pub mod metrics;
 pub mod plan;
 #[cfg(feature = "playback")]

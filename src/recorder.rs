@@ -111,6 +111,15 @@ impl Recorder {
     }
 }
 
+impl Recorder {
+    /// The α the learner's γ is measured against from now on (a live teacher re-made from a
+    /// changed cycle).
+    pub fn set_alpha(&mut self, alpha: &[f64]) {
+        self.alpha.clear();
+        self.alpha.extend_from_slice(alpha);
+    }
+}
+
 impl Observer for Recorder {
     fn sample(&mut self, s: &Sample<'_>) {
         self.teacher.extend_range(s.x);
@@ -238,6 +247,15 @@ pub struct SeriesCsv {
 }
 
 impl SeriesCsv {
+    /// The α a γ series measures its error against, from now on (a live teacher re-made
+    /// from a changed cycle).
+    pub fn set_alpha(&mut self, alpha: &[f64]) {
+        if let Series::Gamma(a) = &mut self.series {
+            a.clear();
+            a.extend_from_slice(alpha);
+        }
+    }
+
     /// Start the file of `series` (n neurons) in `dir`.
     ///
     /// # Errors

@@ -115,7 +115,7 @@ pub fn run_observed(
     });
     let gamma0 = section.map_or_else(Vec::new, |s| s.gamma0(n));
     let (staging, root) = Staging::begin(out)?;
-    let mut dir = OutputDir::create(&root)?;
+    let dir = OutputDir::create(&root)?;
     let mut recorder = Recorder::new(
         thin,
         gamma0.clone(),
@@ -163,18 +163,78 @@ pub fn run_observed(
         }
     }
     let outcome = engine_run.run()?;
-    let outputs = Outputs {
+    finish_run(Finish {
         cfg,
         prepared: &prepared,
         teacher: &teacher,
+        section,
         recorder: &recorder,
         outcome: &outcome,
+        learner_csvs,
+        stage,
+        activity,
+        dir,
+        staging,
+        root,
+        out,
+        seed,
+        extra_section: None,
+    })
+}
+
+/// A finished run and everything its outputs are written from.
+pub(crate) struct Finish<'a> {
+    pub cfg: &'a Config,
+    pub prepared: &'a Prepared,
+    pub teacher: &'a Teacher,
+    pub section: Option<&'a LearnerSection>,
+    pub recorder: &'a Recorder,
+    pub outcome: &'a Outcome,
+    pub learner_csvs: Option<(SeriesCsv, SeriesCsv)>,
+    pub stage: Option<Box<dyn engine::plugin::Stage>>,
+    pub activity: SeriesCsv,
+    pub dir: OutputDir,
+    pub staging: Staging,
+    pub root: PathBuf,
+    pub out: &'a Path,
+    pub seed: u64,
+    /// A section of `summary.json` of the caller's own (`live`).
+    pub extra_section: Option<(&'static str, serde_json::Value)>,
+}
+
+/// Write a finished run's outputs: the learner's sections and figures, the backend's files,
+/// the network figures, `summary.json`, `report.html`; then the folder is committed whole.
+pub(crate) fn finish_run(f: Finish<'_>) -> Result<RunResult> {
+    let Finish {
+        cfg,
+        prepared,
+        teacher,
+        section,
+        recorder,
+        outcome,
+        learner_csvs,
+        stage,
+        activity,
+        mut dir,
+        staging,
+        root,
+        out,
+        seed,
+        extra_section,
+    } = f;
+    let prepared = prepared.clone();
+    let scale = teacher.time_scale_s;
+    let outputs = Outputs {
+        cfg,
+        prepared: &prepared,
+        teacher,
+        recorder,
+        outcome,
     };
     let mut summary = outputs.summary();
     if let (Some(s), Some(l)) = (section, &outcome.learner) {
         let first = prepared.teacher.order[0] - 1;
-        let (ls, rs, ts) =
-            learned_sections(cfg.epsilon, &teacher, s, &recorder, &outcome, l, first);
+        let (ls, rs, ts) = learned_sections(cfg.epsilon, teacher, s, recorder, outcome, l, first);
         if let Some((gamma, own)) = learner_csvs {
             gamma.finish(&mut dir)?;
             own.finish(&mut dir)?;
@@ -228,6 +288,9 @@ pub fn run_observed(
         });
     if let Some(picture) = seen {
         dir.write("seen.svg", picture.as_bytes())?;
+    }
+    if let Some((key, value)) = extra_section {
+        summary.backend.insert(key.to_string(), value);
     }
     summary.files = dir.written().to_vec();
     summary.files.push("summary.json".into());

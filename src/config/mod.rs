@@ -51,7 +51,7 @@ const HINTS: &[(&str, &str)] = &[
     ),
     (
         "teacher",
-        "[teacher] with order and alpha or durations_s, or recording, or activity, or path",
+        "[teacher] with order and alpha or durations_s, or recording, or activity, or path, or live",
     ),
     (
         "teacher.order",
@@ -65,6 +65,13 @@ const HINTS: &[(&str, &str)] = &[
         "teacher.path",
         "a CSV file name (header t,x,y or t,x,y,heading)",
     ),
+    (
+        "teacher.live",
+        "\"poses\", \"pcm\" or \"activity\" (what `mimic live` reads on standard input)",
+    ),
+    ("teacher.pcm_rate_hz", "1000 ≤ rate ≤ 192000 Hz"),
+    ("teacher.motifs", "3..=100000"),
+    ("teacher.gap_s", "0 < gap ≤ 3600 s"),
     (
         "learner",
         "[learner] with seed, gamma0, initial_order, observe, sample_rate_hz, noise",
@@ -119,6 +126,8 @@ pub enum TeacherInput {
         /// The key that names it: `teacher.recording` (a sound) or `teacher.path` (a path).
         key: &'static str,
     },
+    /// `teacher.live`: a stream read by `mimic live` as it comes.
+    Live(LiveInput),
     /// `teacher.activity`: an activity x(t) recorded elsewhere, read when the run starts.
     Activity {
         /// The CSV, relative to the working directory.
@@ -128,6 +137,21 @@ pub enum TeacherInput {
         /// Its activity columns (from the header).
         n: usize,
     },
+}
+
+/// What `mimic live` reads: `teacher.live` and its keys.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LiveInput {
+    /// `poses`, `pcm` or `activity`.
+    pub kind: String,
+    /// `teacher.pcm_rate_hz` (pcm only; default 16000).
+    pub pcm_rate_hz: Option<f64>,
+    /// `teacher.motifs` (activity without a backend).
+    pub motifs: Option<usize>,
+    /// `teacher.gap_s`: no observation for this long is a gap (default 1 s).
+    pub gap_s: f64,
+    /// Where the config names it.
+    pub location: Location,
 }
 
 /// The validated learner section.
@@ -303,7 +327,11 @@ impl Config {
             (None, None) => (None, "teacher.recording"),
         };
         let activity = raw.teacher.get_ref().activity.as_ref();
+        let live = raw.teacher.get_ref().live.as_ref();
         let teacher = match (recording, activity) {
+            (None, None) if live.is_some() => {
+                TeacherInput::Live(sections::live(&src, &raw.teacher, live.expect("checked"))?)
+            }
             (None, None) => TeacherInput::Given(sections::teacher(&src, &raw.teacher)?),
             (Some(rec), _) => {
                 sections::no_rhythm_with_recording(&src, &raw.teacher, rec, recording_key)?;
@@ -332,6 +360,7 @@ impl Config {
         let given_n = match &teacher {
             TeacherInput::Given(t) => Some(t.order.len()),
             TeacherInput::Activity { n, .. } => Some(*n),
+            TeacherInput::Live(l) => l.motifs,
             TeacherInput::Recording { .. } => None,
         };
         let backend = match &raw.backend {
@@ -341,6 +370,23 @@ impl Config {
         let n = match (&teacher, &backend) {
             (TeacherInput::Given(t), _) => t.order.len(),
             (TeacherInput::Activity { n, .. }, _) => *n,
+            (TeacherInput::Live(l), b) => match (l.motifs, b, l.kind.as_str()) {
+                (Some(m), _, _) => m,
+                (None, Some(b), _) => b.backend.motif_count(),
+                (None, None, kind) => {
+                    let at = live.map_or(0..0, Spanned::span);
+                    let need = if kind == "activity" {
+                        "teacher.motifs = n (the activities per row), or a [backend]"
+                    } else {
+                        "a [backend] that reads it (poses: kind = \"robot\"; pcm: kind = \"audio\")"
+                    };
+                    return Ok(src.error(
+                        at,
+                        "teacher.live",
+                        format!("live = {kind:?} needs {need}"),
+                    )?);
+                }
+            },
             (TeacherInput::Recording { .. }, Some(b)) if registry.reads_recordings(&b.kind) => {
                 b.backend.motif_count()
             }
@@ -375,7 +421,7 @@ impl Config {
                 &src,
                 l,
                 n,
-                recording.is_some() || activity.is_some(),
+                recording.is_some() || activity.is_some() || live.is_some(),
                 backend
                     .as_ref()
                     .is_some_and(|b| b.backend.seen_behaviour().is_some()),
@@ -405,6 +451,10 @@ impl Config {
         match (&self.teacher, &self.backend) {
             (TeacherInput::Given(t), _) => t.order.len(),
             (TeacherInput::Activity { n, .. }, _) => *n,
+            (TeacherInput::Live(l), b) => l
+                .motifs
+                .or(b.as_ref().map(|b| b.backend.motif_count()))
+                .unwrap_or(0),
             (TeacherInput::Recording { .. }, Some(b)) => b.backend.motif_count(),
             (TeacherInput::Recording { .. }, None) => 0,
         }
@@ -421,6 +471,15 @@ impl Config {
             TeacherInput::Given(t) => Ok(Prepared {
                 teacher: t.clone(),
                 heard: None,
+            }),
+            TeacherInput::Live(l) => Err(MimicError::Config {
+                location: l.location.clone(),
+                key: "teacher.live".into(),
+                message: format!(
+                    "a live teacher ({:?}) is read from standard input by `mimic live {}`, not run from a file",
+                    l.kind,
+                    self.path.display()
+                ),
             }),
             TeacherInput::Activity { file, location, n } => {
                 let located = |message: String| MimicError::Config {

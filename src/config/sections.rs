@@ -51,6 +51,10 @@ pub(super) struct RawTeacher {
     pub(super) recording: Option<Spanned<String>>,
     pub(super) activity: Option<Spanned<String>>,
     pub(super) path: Option<Spanned<String>>,
+    pub(super) live: Option<Spanned<String>>,
+    pub(super) pcm_rate_hz: Option<Spanned<f64>>,
+    pub(super) motifs: Option<Spanned<i64>>,
+    pub(super) gap_s: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -201,6 +205,7 @@ pub(super) fn no_rhythm_with_recording(
         ("teacher.recording", t.recording.is_some()),
         ("teacher.activity", t.activity.is_some()),
         ("teacher.path", t.path.is_some()),
+        ("teacher.live", t.live.is_some()),
     ];
     if given.iter().filter(|g| g.1).count() > 1 {
         let keys: Vec<&str> = given.iter().filter(|g| g.1).map(|g| g.0).collect();
@@ -208,7 +213,7 @@ pub(super) fn no_rhythm_with_recording(
             rec.span(),
             keys[1],
             format!(
-                "not allowed with {}: a teacher is one recording: a sound (recording), an activity x(t) (activity) or a robot's path (path)",
+                "not allowed with {}: a teacher is one recording: a sound (recording), an activity x(t) (activity), a robot's path (path) or a live stream (live)",
                 keys[0]
             ),
         )?);
@@ -359,5 +364,84 @@ pub(super) fn run(src: &Source<'_>, raw: Option<&RawRun>) -> Result<RunConfig> {
         periods,
         out: raw.out.as_ref().map(|o| PathBuf::from(o.get_ref())),
         sample_rate_hz,
+    })
+}
+
+/// `[teacher] live = "poses" | "pcm" | "activity"` with its `pcm_rate_hz`, `motifs` and
+/// `gap_s`: what `mimic live` reads on standard input.
+pub(super) fn live(
+    src: &Source<'_>,
+    raw: &Spanned<RawTeacher>,
+    live: &Spanned<String>,
+) -> Result<super::LiveInput> {
+    no_rhythm_with_recording(src, raw, live, "teacher.live")?;
+    let t = raw.get_ref();
+    let kind = live.get_ref().as_str();
+    if !["poses", "pcm", "activity"].contains(&kind) {
+        return Ok(src.error(
+            live.span(),
+            "teacher.live",
+            format!("{kind:?} is not a live input: allowed \"poses\", \"pcm\", \"activity\""),
+        )?);
+    }
+    let pcm_rate_hz = match (&t.pcm_rate_hz, kind) {
+        (Some(r), "pcm") => {
+            let v = *r.get_ref();
+            if !(1000.0..=192_000.0).contains(&v) {
+                return Ok(src.error(
+                    r.span(),
+                    "teacher.pcm_rate_hz",
+                    format!("{v} is out of range: allowed 1000 ≤ rate ≤ 192000 Hz"),
+                )?);
+            }
+            Some(v)
+        }
+        (Some(r), _) => {
+            return Ok(src.error(r.span(), "teacher.pcm_rate_hz", "only with live = \"pcm\"")?);
+        }
+        (None, "pcm") => Some(16000.0),
+        (None, _) => None,
+    };
+    let motifs = match &t.motifs {
+        Some(m) if kind == "activity" => {
+            let v = *m.get_ref();
+            if !(3..=100_000).contains(&v) {
+                return Ok(src.error(
+                    m.span(),
+                    "teacher.motifs",
+                    format!("{v} is out of range: allowed 3..=100000"),
+                )?);
+            }
+            Some(v as usize)
+        }
+        Some(m) => {
+            return Ok(src.error(
+                m.span(),
+                "teacher.motifs",
+                "only with live = \"activity\" (a backend's motif table gives the count)",
+            )?);
+        }
+        None => None,
+    };
+    let gap_s = match &t.gap_s {
+        Some(g) => {
+            let v = *g.get_ref();
+            if !(v > 0.0 && v <= 3600.0) {
+                return Ok(src.error(
+                    g.span(),
+                    "teacher.gap_s",
+                    format!("{v} is out of range: allowed 0 < gap ≤ 3600 s"),
+                )?);
+            }
+            v
+        }
+        None => 1.0,
+    };
+    Ok(super::LiveInput {
+        kind: kind.to_string(),
+        pcm_rate_hz,
+        motifs,
+        gap_s,
+        location: src.locate(live.span().start),
     })
 }

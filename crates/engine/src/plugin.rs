@@ -107,6 +107,19 @@ pub trait LiveDevice {
 
     /// The command that stops the device, sent last (same fields).
     fn stop(&self) -> String;
+
+    /// What a camera sees of the device as it is driven (`mimic drive --poses`). Default:
+    /// `None`.
+    fn camera(&self) -> Option<Box<dyn LiveCamera>> {
+        None
+    }
+}
+
+/// A camera on a live device: fed the activity every control tick, it answers with what it
+/// sees at its own frames (the JSON fields of one line after `"t"`), `None` between frames.
+pub trait LiveCamera {
+    /// The activity `x` at `t_s`.
+    fn see(&mut self, x: &[f64], t_s: f64) -> Option<String>;
 }
 
 /// What a stage is set up for.

@@ -107,8 +107,7 @@ impl FrameListener {
             .map(|i| {
                 // 4-term Blackman–Harris: side lobes below −92 dB.
                 let a = std::f64::consts::TAU * i as f64 / len as f64;
-                0.35875 - 0.48829 * a.cos() + 0.14128 * (2.0 * a).cos()
-                    - 0.01168 * (3.0 * a).cos()
+                0.35875 - 0.48829 * a.cos() + 0.14128 * (2.0 * a).cos() - 0.01168 * (3.0 * a).cos()
             })
             .collect();
         // A unit sine through this window gives Goertzel amplitude Σw/2.

@@ -142,9 +142,6 @@ impl LiveSensor for PcmSensor {
     }
 
     fn reads(&self) -> String {
-        format!(
-            "raw 16-bit little-endian mono audio at {} Hz",
-            self.rate
-        )
+        format!("raw 16-bit little-endian mono audio at {} Hz", self.rate)
     }
 }

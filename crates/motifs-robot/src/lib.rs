@@ -21,6 +21,7 @@
 
 pub mod config;
 pub mod curvature;
+pub mod live;
 pub mod pioneer;
 pub mod recognise;
 pub mod robot;

@@ -57,8 +57,19 @@ impl Backend for RobotConfig {
         Some("teacher_camera.csv")
     }
 
+    fn live_sensor(
+        &self,
+        input: &str,
+        _pcm_rate_hz: Option<f64>,
+    ) -> Option<Result<Box<dyn engine::live::LiveSensor>, String>> {
+        (input == "poses").then(|| {
+            Ok(Box::new(crate::live::PoseSensor::new(self)) as Box<dyn engine::live::LiveSensor>)
+        })
+    }
+
     fn live(&self) -> Option<Box<dyn LiveDevice>> {
         Some(Box::new(LiveRobot {
+            camera: (self.camera_rate_hz, self.camera_noise_m, self.start),
             robot: Robot::new(
                 self.platform,
                 self.motifs.clone(),
@@ -73,6 +84,53 @@ impl Backend for RobotConfig {
 /// ([`crate::rosbag::twist`]) and the running motif, 1-based.
 struct LiveRobot {
     robot: Robot,
+    camera: (f64, f64, [f64; 3]),
+}
+
+/// What the zenithal camera sees of a robot driven live: its pose integrated along exact arcs
+/// every tick, reported every camera frame with the camera's Gaussian position noise.
+struct LiveCameraView {
+    robot: Robot,
+    rate_hz: f64,
+    noise_m: f64,
+    pose: (f64, f64, f64),
+    last_t: f64,
+    next_frame: u64,
+    rng: ChaCha8Rng,
+}
+
+impl engine::plugin::LiveCamera for LiveCameraView {
+    fn see(&mut self, x: &[f64], t_s: f64) -> Option<String> {
+        let dt = t_s - self.last_t;
+        self.last_t = t_s;
+        let (cmd, _) = self.robot.command_for(x);
+        let (v, w) = crate::rosbag::twist(&cmd);
+        let (px, py, h) = self.pose;
+        self.pose = if w.abs() < 1e-12 {
+            (px + v * dt * h.cos(), py + v * dt * h.sin(), h)
+        } else {
+            let r = v / w;
+            (
+                px + r * ((h + w * dt).sin() - h.sin()),
+                py - r * ((h + w * dt).cos() - h.cos()),
+                h + w * dt,
+            )
+        };
+        if t_s + 1e-9 < self.next_frame as f64 / self.rate_hz {
+            return None;
+        }
+        self.next_frame += 1;
+        let (nx, ny) = (
+            engine::normal(&mut self.rng) * self.noise_m,
+            engine::normal(&mut self.rng) * self.noise_m,
+        );
+        Some(format!(
+            "\"x\": {}, \"y\": {}, \"heading\": {}",
+            json_number(self.pose.0 + nx),
+            json_number(self.pose.1 + ny),
+            json_number(self.pose.2)
+        ))
+    }
 }
 
 impl LiveDevice for LiveRobot {
@@ -93,6 +151,19 @@ impl LiveDevice for LiveRobot {
 
     fn stop(&self) -> String {
         "\"linear_x\": 0.0, \"angular_z\": 0.0, \"motif\": null".into()
+    }
+
+    fn camera(&self) -> Option<Box<dyn engine::plugin::LiveCamera>> {
+        let (rate_hz, noise_m, start) = self.camera;
+        Some(Box::new(LiveCameraView {
+            robot: self.robot.clone(),
+            rate_hz,
+            noise_m,
+            pose: (start[0], start[1], start[2]),
+            last_t: 0.0,
+            next_frame: 0,
+            rng: ChaCha8Rng::seed_from_u64(0xCA3E7A),
+        }))
     }
 }
 

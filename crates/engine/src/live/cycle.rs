@@ -38,6 +38,7 @@ pub type Run = (usize, f64, f64);
 #[derive(Debug, Clone)]
 pub struct ClassRuns {
     dwell_s: f64,
+    blurred: bool,
     current: Option<(usize, f64)>,
     candidate: Option<(usize, f64)>,
 }
@@ -47,9 +48,19 @@ impl ClassRuns {
     pub fn new(dwell_s: f64) -> Self {
         Self {
             dwell_s,
+            blurred: false,
             current: None,
             candidate: None,
         }
+    }
+
+    /// Labels read through a window that blurs each switch (derivatives of a path): between
+    /// two classes the estimate passes through a third for a moment (a left turn into a right
+    /// one reads "straight" at the switch). A new label that follows such a passing one then
+    /// starts where the two meet halfway, where the window's centre crossed the switch.
+    pub fn blurred(mut self) -> Self {
+        self.blurred = true;
+        self
     }
 
     /// The label of the frame at `t_s` (`None`: nothing recognised, the run goes on); returns
@@ -66,6 +77,11 @@ impl ClassRuns {
         }
         let (cand, since) = match self.candidate {
             Some((c, s)) if c == label => (c, s),
+            Some((_, passing)) if self.blurred => {
+                let at = 0.5 * (passing + t_s);
+                self.candidate = Some((label, at));
+                (label, at)
+            }
             _ => {
                 self.candidate = Some((label, t_s));
                 (label, t_s)

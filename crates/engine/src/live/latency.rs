@@ -40,7 +40,11 @@ impl Latency {
     pub fn add(&mut self, d: Duration) {
         let s = d.as_secs_f64();
         let bin = ((s / LOWEST_S).log10() * PER_DECADE).ceil();
-        let bin = if bin.is_finite() { bin.max(0.0) as usize } else { 0 };
+        let bin = if bin.is_finite() {
+            bin.max(0.0) as usize
+        } else {
+            0
+        };
         self.bins[bin.min(BINS - 1)] += 1;
         self.count += 1;
         self.max_s = self.max_s.max(s);

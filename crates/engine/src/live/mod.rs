@@ -12,10 +12,12 @@
 //! the run also waits for the wall clock, so the learner acts in real time; with
 //! [`LiveClock::Stream`] it runs as fast as the stream comes.
 
+mod activity;
 pub mod cycle;
 mod latency;
 mod rows;
 
+pub use activity::ActivitySensor;
 pub use cycle::{ClassRuns, CycleTracker, SeenCycle};
 pub use latency::Latency;
 pub use rows::{Row, RowReader};
@@ -65,7 +67,9 @@ pub trait LiveSensor: Send {
     /// A row this sensor cannot use.
     fn row(&mut self, t_s: f64, row: &Row) -> Result<(), Refusal> {
         let _ = (t_s, row);
-        Err(Refusal::Unusable("this sensor reads audio, not lines".into()))
+        Err(Refusal::Unusable(
+            "this sensor reads audio, not lines".into(),
+        ))
     }
 
     /// A block of audio starting at `t_s` (samples in −1..1).
@@ -169,6 +173,8 @@ pub struct LiveReport {
     pub watching_from_s: Option<f64>,
     /// Times the teacher was re-made from a changed cycle.
     pub remakes: usize,
+    /// The α of the teacher re-made last (the learner's target).
+    pub target_alpha: Option<Vec<f64>>,
     /// Why the last re-make failed, if it did.
     pub remake_error: Option<String>,
     /// When the newest observation arrived (not yet answered by a command).
@@ -373,6 +379,11 @@ impl LiveTeacher {
         self.n
     }
 
+    /// True for a teacher of no motifs (a config check refuses it before).
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
     fn report(&self) -> std::sync::MutexGuard<'_, LiveReport> {
         self.report.lock().unwrap_or_else(|p| p.into_inner())
     }
@@ -400,7 +411,11 @@ impl LiveTeacher {
             if self.ended() {
                 return Availability::Ended;
             }
-            if self.interrupt.as_ref().is_some_and(|f| f.load(Ordering::Relaxed)) {
+            if self
+                .interrupt
+                .as_ref()
+                .is_some_and(|f| f.load(Ordering::Relaxed))
+            {
                 self.end(StreamEnd::Interrupted);
                 return Availability::Ended;
             }
@@ -552,7 +567,7 @@ impl LiveTeacher {
         }
         match self.sensor.row(t, row) {
             Ok(()) => {}
-            Err(Refusal::Unusable(why)) if self.last_t.is_none() => {
+            Err(Refusal::Unusable(why)) if self.frames.is_none() && self.shadow.is_none() => {
                 self.end(StreamEnd::Unusable(format!("line {line}: {why}")));
                 return;
             }
@@ -604,9 +619,7 @@ impl LiveTeacher {
                 r.cycle.clone_from(&cycle);
             }
         }
-        if self.sensor.listening() == Listening::Segmentation
-            && let Some(c) = cycle
-        {
+        if let Some(c) = cycle {
             self.maybe_remake(&c, t);
         }
     }
@@ -640,11 +653,26 @@ impl LiveTeacher {
         match (self.remake)(cycle) {
             Ok((sigma, alpha)) => {
                 let t = t_s / self.scale;
+                self.report().target_alpha = Some(alpha.clone());
+                // An estimate the learner watches itself needs no re-made network; its α is
+                // the learner's target only.
+                let activity = self.sensor.listening() == Listening::Activity;
                 match &mut self.shadow {
                     Some(s) => {
                         s.sigma = sigma;
                         s.alpha = alpha;
                         s.durations_s.clone_from(&cycle.durations_s);
+                    }
+                    None if activity => {
+                        self.shadow = Some(Shadow {
+                            network: match OwnNetwork::started(&sigma, &alpha, self.epsilon, t) {
+                                Ok(net) => net,
+                                Err(_) => return,
+                            },
+                            sigma,
+                            alpha,
+                            durations_s: cycle.durations_s.clone(),
+                        });
                     }
                     None => {
                         let Ok(network) = OwnNetwork::started(&sigma, &alpha, self.epsilon, t)

@@ -70,9 +70,7 @@ impl RowReader {
         let Some(header) = &self.header else {
             if cells.iter().all(|c| c.parse::<f64>().is_err()) {
                 if !cells.contains(&"t") {
-                    return Err(format!(
-                        "the header {line:?} has no column t (the time, s)"
-                    ));
+                    return Err(format!("the header {line:?} has no column t (the time, s)"));
                 }
                 self.header = Some(cells.iter().map(|c| c.to_string()).collect());
                 return Ok(None);
@@ -153,7 +151,11 @@ mod tests {
         let mut r = RowReader::default();
         assert!(r.line("{\"x\": 1}").unwrap_err().contains("no \"t\""));
         assert!(r.line("{\"t\": 1, \"x\": \"a\"}").unwrap().is_some());
-        assert!(r.line("{\"t\": [1, 2]}").unwrap_err().contains("not one number"));
+        assert!(
+            r.line("{\"t\": [1, 2]}")
+                .unwrap_err()
+                .contains("not one number")
+        );
         assert!(r.line("{nope").unwrap_err().contains("not a JSON object"));
         assert!(r.line("1,2,3").unwrap_err().contains("before any header"));
         assert!(r.line("x,y").unwrap_err().contains("no column t"));

@@ -1,0 +1,140 @@
+//! `mimic live` on streams made here: a WLC teacher's activity rows (with every kind of fault)
+//! and a robot's poses, read as standard input would be, faster than real time.
+
+use mimic::live::{LiveOptions, live_from};
+use mimic::registry::Registry;
+use std::fmt::Write;
+use wlc::{Couplings, Network, Pathway, Solver, Tolerances, initial_state};
+
+fn teacher_rows(order: &[i64], alpha: &[f64], seconds: f64, rate: f64) -> Vec<(f64, Vec<f64>)> {
+    let net = Network::new(
+        Pathway::from_order(order).unwrap(),
+        Couplings::teacher(alpha.to_vec()).unwrap(),
+        1e-4,
+    )
+    .unwrap();
+    let n = order.len();
+    let mut solver =
+        Solver::new(net, 0.0, &initial_state(n, 0, 1e-4), Tolerances::default()).unwrap();
+    let mut x = vec![0.0; n];
+    (0..(seconds * rate) as usize)
+        .map(|k| {
+            let t = k as f64 / rate;
+            solver.sample(t, &mut x).unwrap();
+            (t, x.clone())
+        })
+        .collect()
+}
+
+fn config(dir: &std::path::Path, text: &str) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let path = dir.join("live.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn summary(dir: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+const ACTIVITY: &str = "[network]\nepsilon = 1e-4\n[teacher]\nlive = \"activity\"\nmotifs = 4\ngap_s = 2.0\n[learner]\nseed = 2\nsample_rate_hz = 20\n";
+
+#[test]
+fn a_learner_learns_an_activity_stream_through_its_faults() {
+    let dir = std::env::temp_dir().join(format!("mimic-live-activity-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let cfg = config(&dir, ACTIVITY);
+    let rows = teacher_rows(&[1, 3, 4, 2], &[0.3, 0.5, 0.7, 0.4], 2500.0, 20.0);
+    let mut text = String::new();
+    for (k, (t, x)) in rows.iter().enumerate() {
+        // Faults: a malformed line, a repeat, a step back, and a gap of 10 s.
+        if k == 100 {
+            text.push_str("{\"t\": oops}\n");
+        }
+        if (20_000..20_200).contains(&k) {
+            continue;
+        }
+        let cells: Vec<String> = x.iter().map(|v| v.to_string()).collect();
+        writeln!(text, "{{\"t\": {t}, \"x\": [{}]}}", cells.join(", ")).unwrap();
+        if k == 300 {
+            writeln!(text, "{{\"t\": {t}, \"x\": [{}]}}", cells.join(", ")).unwrap();
+            writeln!(
+                text,
+                "{{\"t\": {}, \"x\": [{}]}}",
+                t - 1.0,
+                cells.join(", ")
+            )
+            .unwrap();
+        }
+    }
+    let out = dir.join("out");
+    let result = live_from(
+        &cfg,
+        &LiveOptions {
+            clock: engine::live::LiveClock::Stream,
+            out: Some(&out),
+            quiet: true,
+        },
+        &Registry::default(),
+        Box::new(std::io::Cursor::new(text.into_bytes())),
+    );
+    assert!(result.is_ok(), "{result:?}");
+    let s = summary(&out);
+    assert_eq!(s["learner"]["order"], serde_json::json!([1, 3, 4, 2]));
+    assert_eq!(s["stopped"], "end_of_stream");
+    let f = &s["live"]["faults"];
+    assert_eq!(
+        (f["malformed"].as_u64(), f["malformed_lines"][0].as_u64()),
+        (Some(1), Some(101))
+    );
+    assert_eq!(
+        (f["repeated"].as_u64(), f["back_in_time"].as_u64()),
+        (Some(1), Some(1))
+    );
+    assert_eq!(f["gaps"].as_u64(), Some(1));
+    assert!(
+        (f["longest_gap_s"].as_f64().unwrap() - 10.05).abs() < 1e-6,
+        "{f}"
+    );
+    let gamma: Vec<f64> = serde_json::from_value(s["learner"]["gamma"].clone()).unwrap();
+    for (g, a) in gamma.iter().zip([0.3, 0.5, 0.7, 0.4]) {
+        assert!((g - a).abs() < 0.02, "γ {gamma:?}");
+    }
+}
+
+#[test]
+fn a_stream_unusable_from_the_start_is_refused_with_exit_status_2() {
+    let dir = std::env::temp_dir().join(format!("mimic-live-bad-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let cfg = config(&dir, ACTIVITY);
+    let out = dir.join("out");
+    let opts = LiveOptions {
+        clock: engine::live::LiveClock::Stream,
+        out: Some(&out),
+        quiet: true,
+    };
+    let three = "{\"t\": 0, \"x\": [0.9, 0.05, 0.05]}\n".repeat(3);
+    let err = live_from(
+        &cfg,
+        &opts,
+        &Registry::default(),
+        Box::new(std::io::Cursor::new(three)),
+    )
+    .unwrap_err();
+    assert_eq!(err.exit_code(), 2, "{err}");
+    assert!(
+        err.to_string()
+            .contains("3 activities where the network has 4 motifs"),
+        "{err}"
+    );
+    let scaled = "{\"t\": 0, \"x\": [900, 5, 5, 5]}\n";
+    let err = live_from(
+        &cfg,
+        &opts,
+        &Registry::default(),
+        Box::new(std::io::Cursor::new(scaled)),
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("other units"), "{err}");
+    assert!(!out.exists(), "nothing is written for an unusable stream");
+}
