@@ -118,13 +118,13 @@ pub enum Command {
     ///
     /// Example: mimic drive configs/robot-flower.toml --poses --seconds 400 | mimic live configs/robot-flower-live.toml --clock stream
     Live {
-        /// The config file (its [teacher] has live = ...).
+        /// The config file (its `[teacher]` has `live = ...`).
         config: PathBuf,
         /// Whose clock: "wall" (the learner acts in real time) or "stream" (as fast as the
         /// stream comes: tests, replays).
         #[arg(long, default_value = "wall")]
         clock: String,
-        /// Output folder (default: run.out, else out/<config name>/).
+        /// Output folder (default: `run.out`, else `out/NAME/` after the config file).
         #[arg(long)]
         out: Option<PathBuf>,
         /// No closing line on standard error.

@@ -162,7 +162,9 @@ pub fn live_from(
             message: format!("the stream on standard input is unusable: {why}"),
         });
     }
-    let Some(cycle) = report.cycle.clone() else {
+    // The teacher as last re-made (the cycle seen last may not be one the learner's time scale
+    // can make: then the re-make before it stands, and `live.remake_error` says why).
+    let Some(cycle) = report.remade_cycle.clone().or(report.cycle.clone()) else {
         drop(staging);
         return Err(MimicError::NotLearned {
             periods: 0,

@@ -199,23 +199,30 @@ impl CycleTracker {
         self.seen.as_ref()
     }
 
-    /// The shortest period p whose pattern the recent runs repeat for p + 1 runs, with each
-    /// class at most as often as it has motifs and every class present.
+    /// The shortest period p whose pattern the latest runs repeat: for p + 1 runs when each
+    /// class comes as often as it has motifs, for 2p runs when a class comes less often (alike
+    /// motifs that follow each other merge into one run); every class present. The latest
+    /// stretch is preferred, so a stream's faulty start does not decide.
     fn find(&mut self) -> bool {
         let seq: Vec<usize> = self.recent.iter().map(|r| r.0).collect();
         let k = self.classes.len();
         for p in k.max(2)..=self.n.min(seq.len().saturating_sub(1)) {
-            for start in 0..seq.len() - p {
+            for start in (0..seq.len() - p).rev() {
                 let end = seq.len().min(start + 2 * p);
                 if end - start < p + 1 || !(start + p..end).all(|i| seq[i] == seq[i - p]) {
                     continue;
                 }
                 let pattern = &seq[start..start + p];
-                let fits = (0..k).all(|c| {
-                    let count = pattern.iter().filter(|&&x| x == c).count();
-                    count >= 1 && count <= self.classes[c].len()
-                });
-                if !fits {
+                let counts: Vec<usize> = (0..k)
+                    .map(|c| pattern.iter().filter(|&&x| x == c).count())
+                    .collect();
+                let exact = counts.iter().zip(&self.classes).all(|(&c, m)| c == m.len());
+                let merged = counts
+                    .iter()
+                    .zip(&self.classes)
+                    .all(|(&c, m)| c >= 1 && c <= m.len())
+                    && end - start == 2 * p;
+                if !(exact || merged) {
                     continue;
                 }
                 let mut found = Pattern {

@@ -175,6 +175,8 @@ pub struct LiveReport {
     pub remakes: usize,
     /// The α of the teacher re-made last (the learner's target).
     pub target_alpha: Option<Vec<f64>>,
+    /// The cycle that teacher was re-made from.
+    pub remade_cycle: Option<SeenCycle>,
     /// Why the last re-make failed, if it did.
     pub remake_error: Option<String>,
     /// When the newest observation arrived (not yet answered by a command).
@@ -291,7 +293,7 @@ pub struct LiveTeacher {
     gap: Option<(f64, f64)>,
     in_wall_gap: Option<f64>,
     frames: Option<[(f64, Vec<f64>); 2]>,
-    remake: Remake,
+    remaker: Remaker,
     shadow: Option<Shadow>,
     interrupt: Option<Arc<AtomicBool>>,
     report: SharedReport,
@@ -366,7 +368,7 @@ impl LiveTeacher {
             gap: None,
             in_wall_gap: None,
             frames: None,
-            remake: setup.remake,
+            remaker: Remaker::spawn(setup.remake),
             shadow: None,
             interrupt: setup.interrupt,
             report: report.clone(),
@@ -619,79 +621,132 @@ impl LiveTeacher {
                 r.cycle.clone_from(&cycle);
             }
         }
-        if let Some(c) = cycle {
-            self.maybe_remake(&c, t);
-        }
+        self.maybe_remake(cycle, t);
     }
 
-    /// Re-make the teacher when the cycle seen has a new order or durations that moved.
-    fn maybe_remake(&mut self, cycle: &SeenCycle, t_s: f64) {
-        if cycle.order.len() != self.n {
-            return;
-        }
-        let moved = |s: &Shadow| {
-            s.durations_s
-                .iter()
-                .zip(&cycle.durations_s)
-                .any(|(a, b)| (a - b).abs() > REMAKE_CHANGE * a)
-        };
-        let order_of = |sigma: &[usize]| {
-            let mut order = vec![1usize];
-            let mut j = sigma[0];
-            while j != 0 && order.len() <= sigma.len() {
-                order.push(j + 1);
-                j = sigma[j];
+    /// Re-make the teacher when the cycle seen has a new order or durations that moved. The
+    /// calibration runs on the re-maker's thread, off the sample path; its result takes effect
+    /// at the first observation [`REMAKE_DELAY_S`] of stream after the request (waiting for it
+    /// only if it is not ready by then), so a replay gives the same run however fast it goes.
+    fn maybe_remake(&mut self, cycle: Option<SeenCycle>, t_s: f64) {
+        if let Some((asked, due)) = &self.remaker.pending
+            && t_s >= *due
+        {
+            let asked = asked.clone();
+            self.remaker.pending = None;
+            match self.remaker.results.recv() {
+                Ok(result) => self.apply_remake(&asked, result, t_s),
+                Err(_) => self.report().remake_error = Some("the re-maker stopped".into()),
             }
-            order
+        }
+        let Some(cycle) = cycle else {
+            return;
         };
-        if let Some(s) = &self.shadow
-            && order_of(&s.sigma) == cycle.order
-            && !moved(s)
+        if cycle.order.len() != self.n
+            || self.remaker.pending.is_some()
+            || self.remaker.failed.as_ref() == Some(&cycle)
         {
             return;
         }
-        match (self.remake)(cycle) {
-            Ok((sigma, alpha)) => {
-                let t = t_s / self.scale;
-                self.report().target_alpha = Some(alpha.clone());
-                // An estimate the learner watches itself needs no re-made network; its α is
-                // the learner's target only.
-                let activity = self.sensor.listening() == Listening::Activity;
-                match &mut self.shadow {
-                    Some(s) => {
-                        s.sigma = sigma;
-                        s.alpha = alpha;
-                        s.durations_s.clone_from(&cycle.durations_s);
-                    }
-                    None if activity => {
-                        self.shadow = Some(Shadow {
-                            network: match OwnNetwork::started(&sigma, &alpha, self.epsilon, t) {
-                                Ok(net) => net,
-                                Err(_) => return,
-                            },
-                            sigma,
-                            alpha,
-                            durations_s: cycle.durations_s.clone(),
-                        });
-                    }
-                    None => {
-                        let Ok(network) = OwnNetwork::started(&sigma, &alpha, self.epsilon, t)
-                        else {
-                            return;
-                        };
-                        self.shadow = Some(Shadow {
-                            network,
-                            sigma,
-                            alpha,
-                            durations_s: cycle.durations_s.clone(),
-                        });
-                    }
-                }
-                let mut r = self.report();
-                r.remakes += 1;
-                r.remake_error = None;
+        if let Some(s) = &self.shadow
+            && order_of(&s.sigma) == cycle.order
+            && !s
+                .durations_s
+                .iter()
+                .zip(&cycle.durations_s)
+                .any(|(a, b)| (a - b).abs() > REMAKE_CHANGE * a)
+        {
+            return;
+        }
+        if self.remaker.requests.send(cycle.clone()).is_ok() {
+            self.remaker.pending = Some((cycle, t_s + REMAKE_DELAY_S));
+        }
+    }
+
+    fn apply_remake(
+        &mut self,
+        cycle: &SeenCycle,
+        result: Result<(Vec<usize>, Vec<f64>), String>,
+        t_s: f64,
+    ) {
+        let (sigma, alpha) = match result {
+            Ok(made) => made,
+            Err(why) => {
+                self.remaker.failed = Some(cycle.clone());
+                self.report().remake_error = Some(why);
+                return;
             }
-            Err(why) => self.report().remake_error = Some(why),
+        };
+        {
+            let mut r = self.report();
+            r.target_alpha = Some(alpha.clone());
+            r.remade_cycle = Some(cycle.clone());
+        }
+        match &mut self.shadow {
+            Some(s) => {
+                s.sigma = sigma;
+                s.alpha = alpha;
+                s.durations_s.clone_from(&cycle.durations_s);
+            }
+            None => {
+                // An estimate the learner watches itself never reads this network; it keeps
+                // the durations the α was made for.
+                let t = t_s / self.scale;
+                let Ok(network) = OwnNetwork::started(&sigma, &alpha, self.epsilon, t) else {
+                    return;
+                };
+                self.shadow = Some(Shadow {
+                    network,
+                    sigma,
+                    alpha,
+                    durations_s: cycle.durations_s.clone(),
+                });
+            }
+        }
+        let mut r = self.report();
+        r.remakes += 1;
+        r.remake_error = None;
+    }
+}
+
+/// The cycle of successors `sigma` from motif 1, 1-based.
+fn order_of(sigma: &[usize]) -> Vec<usize> {
+    let mut order = vec![1usize];
+    let mut j = sigma[0];
+    while j != 0 && order.len() <= sigma.len() {
+        order.push(j + 1);
+        j = sigma[j];
+    }
+    order
+}
+
+/// Stream time between asking for a re-made teacher and its taking effect, s.
+pub const REMAKE_DELAY_S: f64 = 0.5;
+
+/// The thread that re-makes teachers.
+struct Remaker {
+    requests: SyncSender<SeenCycle>,
+    results: Receiver<Result<(Vec<usize>, Vec<f64>), String>>,
+    pending: Option<(SeenCycle, f64)>,
+    failed: Option<SeenCycle>,
+}
+
+impl Remaker {
+    fn spawn(mut remake: Remake) -> Self {
+        let (requests, asked) = sync_channel::<SeenCycle>(1);
+        let (done, results) = sync_channel(1);
+        std::thread::spawn(move || {
+            while let Ok(cycle) = asked.recv() {
+                if done.send(remake(&cycle)).is_err() {
+                    return;
+                }
+            }
+        });
+        Self {
+            requests,
+            results,
+            pending: None,
+            failed: None,
         }
     }
 }

@@ -44,6 +44,7 @@ impl Row {
 #[derive(Debug, Clone, Default)]
 pub struct RowReader {
     header: Option<Vec<String>>,
+    json: bool,
 }
 
 impl RowReader {
@@ -64,7 +65,14 @@ impl RowReader {
             return Ok(None);
         }
         if line.starts_with('{') {
+            self.json = true;
             return json_row(line).map(Some);
+        }
+        if self.json {
+            return Err(format!(
+                "not a JSON object (the stream's rows are JSON): {:?}",
+                line.chars().take(40).collect::<String>()
+            ));
         }
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         let Some(header) = &self.header else {
