@@ -106,7 +106,10 @@ pub enum LiveClock {
 
 /// The teacher re-made from a cycle seen: the successors (0-based) and α of a network whose
 /// motifs last those durations, or why not.
-pub type Remake = Box<dyn FnMut(&SeenCycle) -> Result<(Vec<usize>, Vec<f64>), String> + Send>;
+pub type Remake = Box<dyn FnMut(&SeenCycle) -> Remade + Send>;
+
+/// A re-made teacher (successors, α) or why not.
+pub type Remade = Result<(Vec<usize>, Vec<f64>), String>;
 
 /// Whether the learner has something to watch at an instant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -666,7 +669,7 @@ impl LiveTeacher {
     fn apply_remake(
         &mut self,
         cycle: &SeenCycle,
-        result: Result<(Vec<usize>, Vec<f64>), String>,
+        result: Remade,
         t_s: f64,
     ) {
         let (sigma, alpha) = match result {
@@ -726,7 +729,7 @@ pub const REMAKE_DELAY_S: f64 = 0.5;
 /// The thread that re-makes teachers.
 struct Remaker {
     requests: SyncSender<SeenCycle>,
-    results: Receiver<Result<(Vec<usize>, Vec<f64>), String>>,
+    results: Receiver<Remade>,
     pending: Option<(SeenCycle, f64)>,
     failed: Option<SeenCycle>,
 }
