@@ -55,6 +55,15 @@ pub enum MimicError {
     /// The network or the learner failed while running.
     #[error(transparent)]
     Network(#[from] wlc::WlcError),
+    /// A live stream ended before one cycle of its teacher was seen: nothing was learned
+    /// and nothing is written.
+    #[error(
+        "the stream ended before one cycle of the teacher was seen: {message}; nothing written"
+    )]
+    NoCycleSeen {
+        /// How far it went and its faults.
+        message: String,
+    },
     /// The learner did not find the teacher's wiring within the periods simulated.
     #[error("the learner did not find the teacher's order within {periods} periods; what it learned is in {}", out.display())]
     NotLearned {
@@ -153,6 +162,7 @@ impl MimicError {
             MimicError::Network(_)
             | MimicError::Write { .. }
             | MimicError::NotLearned { .. }
+            | MimicError::NoCycleSeen { .. }
             | MimicError::Engine(_) => 1,
         }
     }

@@ -166,18 +166,16 @@ pub fn live_from(
     // can make: then the re-make before it stands, and `live.remake_error` says why).
     let Some(cycle) = report.remade_cycle.clone().or(report.cycle.clone()) else {
         drop(staging);
-        return Err(MimicError::NotLearned {
-            periods: 0,
-            out: format!(
-                "(nothing written: the stream ended after {:.3} s and {} observations before one cycle of the teacher was seen; faults: {} malformed, {} back in time, {} repeated, {} gaps)",
+        return Err(MimicError::NoCycleSeen {
+            message: format!(
+                "{:.3} s of stream, {} observations; faults: {} malformed, {} back in time, {} repeated, {} gaps",
                 report.last_t_s,
                 report.observations,
                 report.faults.malformed,
                 report.faults.back_in_time,
                 report.faults.repeated,
                 report.faults.gaps
-            )
-            .into(),
+            ),
         });
     };
     let teacher = remade(&cfg, &cycle, scale).map_err(|why| MimicError::Flag {

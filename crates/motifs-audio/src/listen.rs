@@ -38,7 +38,9 @@ pub enum ListenError {
     },
 }
 
-/// Goertzel amplitude of frequency `f` in a windowed frame.
+/// Goertzel amplitude of frequency `f` in a windowed frame (one chain: the reference
+/// [`goertzel_many`] is tested against).
+#[cfg(test)]
 fn goertzel(frame: &[f64], f: f64, rate: f64) -> f64 {
     let w = std::f64::consts::TAU * f / rate;
     let c = 2.0 * w.cos();
@@ -50,6 +52,30 @@ fn goertzel(frame: &[f64], f: f64, rate: f64) -> f64 {
     }
     let power = s1 * s1 + s2 * s2 - c * s1 * s2;
     power.max(0.0).sqrt()
+}
+
+/// Goertzel amplitudes of every frequency in `freqs` into `out`, four recurrences per pass
+/// over the frame (independent chains the CPU overlaps; each chain's arithmetic is
+/// the one-chain recurrence's, so the numbers are the same bit for bit).
+fn goertzel_many(frame: &[f64], freqs: &[f64], rate: f64, out: &mut [f64]) {
+    for (fs, os) in freqs.chunks(4).zip(out.chunks_mut(4)) {
+        let mut c = [0.0f64; 4];
+        for (ci, &f) in c.iter_mut().zip(fs) {
+            *ci = 2.0 * (std::f64::consts::TAU * f / rate).cos();
+        }
+        let (mut s1, mut s2) = ([0.0f64; 4], [0.0f64; 4]);
+        for &x in frame {
+            for i in 0..4 {
+                let s0 = x + c[i] * s1[i] - s2[i];
+                s2[i] = s1[i];
+                s1[i] = s0;
+            }
+        }
+        for (i, o) in os.iter_mut().enumerate() {
+            let power = s1[i] * s1[i] + s2[i] * s2[i] - c[i] * s1[i] * s2[i];
+            *o = power.max(0.0).sqrt();
+        }
+    }
 }
 
 /// Per-motif partials (Hz, weight) used for recognition.
@@ -89,6 +115,8 @@ fn signatures(sounds: &[Sound], nyquist: f64) -> Result<Vec<Vec<(f64, f64)>>, Li
 #[derive(Debug, Clone)]
 pub struct FrameListener {
     signatures: Vec<Vec<(f64, f64)>>,
+    // Every motif's partial frequencies in one list, for one pass of the frame.
+    freqs: Vec<f64>,
     window: Vec<f64>,
     unit: f64,
     rate: f64,
@@ -112,8 +140,10 @@ impl FrameListener {
             .collect();
         // A unit sine through this window gives Goertzel amplitude Σw/2.
         let unit = window.iter().sum::<f64>() / 2.0;
+        let freqs = signatures.iter().flatten().map(|p| p.0).collect();
         Ok(Self {
             signatures,
+            freqs,
             window,
             unit,
             rate,
@@ -144,12 +174,16 @@ impl FrameListener {
             .zip(&self.window)
             .map(|(&s, &w)| f64::from(s) * w)
             .collect();
+        let mut amplitudes = vec![0.0; self.freqs.len()];
+        goertzel_many(&windowed, &self.freqs, self.rate, &mut amplitudes);
+        let mut at = 0;
         for (o, partials) in x.iter_mut().zip(&self.signatures) {
             // Least squares: amplitude a with measured A_k ≈ 0.8 · a · w_k.
             let (mut num, mut den) = (0.0, 0.0);
-            for &(f, w) in partials {
-                num += w * goertzel(&windowed, f, self.rate) / self.unit;
+            for &(_, w) in partials {
+                num += w * amplitudes[at] / self.unit;
                 den += w * w;
+                at += 1;
             }
             *o = num / (0.8 * den.max(1e-300));
         }
@@ -362,4 +396,20 @@ pub fn median_glide_s(trace: &ActivityTrace) -> f64 {
     let mid = runs.len() / 2;
     let (_, r, _) = runs.select_nth_unstable(mid);
     *r as f64 * HOP_S
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn four_chains_at_once_give_the_one_chain_numbers() {
+        let frame: Vec<f64> = (0..1600)
+            .map(|k| ((k * 7919) % 1000) as f64 / 1000.0 - 0.5)
+            .collect();
+        let freqs = [261.63, 329.63, 392.0, 440.0, 523.25, 587.33, 1000.0];
+        let mut many = [0.0; 7];
+        super::goertzel_many(&frame, &freqs, 16000.0, &mut many);
+        for (&f, &m) in freqs.iter().zip(&many) {
+            assert_eq!(super::goertzel(&frame, f, 16000.0).to_bits(), m.to_bits());
+        }
+    }
 }

@@ -54,6 +54,9 @@ pub struct PoseSensor {
     half: Option<usize>,
     window: VecDeque<(f64, f64, f64)>,
     runs: Option<ClassRuns>,
+    // The latest labels (time, class): the runs are cut from their mode, so a label that
+    // flickers under the camera's noise does not cut a run.
+    labels: VecDeque<(f64, usize)>,
     tracker: CycleTracker,
     checked_units: bool,
 }
@@ -85,6 +88,7 @@ impl PoseSensor {
             half: None,
             window: VecDeque::new(),
             runs: None,
+            labels: VecDeque::new(),
             tracker: CycleTracker::new(looks.into_iter().map(|c| c.2).collect()),
             checked_units: false,
         }
@@ -194,8 +198,21 @@ impl LiveSensor for PoseSensor {
             }
         }
         let label = self.label(speed, turn);
+        self.labels.push_back((centre, label));
+        while self.labels.len() > half + 1 {
+            self.labels.pop_front();
+        }
+        let mut counts = vec![0usize; self.classes.len()];
+        for &(_, c) in &self.labels {
+            counts[c] += 1;
+        }
+        let mode = (0..counts.len())
+            .max_by_key(|&c| counts[c])
+            .unwrap_or(label);
+        // The mode changes about half the window after the motion does: dated at the middle.
+        let at = self.labels[self.labels.len() / 2].0;
         if let Some(runs) = self.runs.as_mut()
-            && let Some(run) = runs.push(centre, Some(label))
+            && let Some(run) = runs.push(at, Some(mode))
         {
             self.tracker.push(run);
         }

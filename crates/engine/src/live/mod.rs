@@ -666,12 +666,7 @@ impl LiveTeacher {
         }
     }
 
-    fn apply_remake(
-        &mut self,
-        cycle: &SeenCycle,
-        result: Remade,
-        t_s: f64,
-    ) {
+    fn apply_remake(&mut self, cycle: &SeenCycle, result: Remade, t_s: f64) {
         let (sigma, alpha) = match result {
             Ok(made) => made,
             Err(why) => {
