@@ -130,6 +130,11 @@ pub enum Command {
         /// No closing line on standard error.
         #[arg(long)]
         quiet: bool,
+        /// Read the default microphone instead of standard input (`live = "pcm"`; feature
+        /// `microphone`).
+        #[cfg(feature = "microphone")]
+        #[arg(long)]
+        microphone: bool,
     },
     /// Print the on-times and period of a network as JSON.
     ///
@@ -453,10 +458,11 @@ pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
             clock,
             out,
             quiet,
+            #[cfg(feature = "microphone")]
+            microphone,
         } => match clock.as_str() {
-            "wall" | "stream" => crate::live::live_command(
-                &config,
-                &crate::live::LiveOptions {
+            "wall" | "stream" => {
+                let opts = crate::live::LiveOptions {
                     clock: if clock == "wall" {
                         engine::live::LiveClock::Wall
                     } else {
@@ -464,9 +470,13 @@ pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
                     },
                     out: out.as_deref(),
                     quiet,
-                },
-                &registry,
-            ),
+                };
+                #[cfg(feature = "microphone")]
+                let from_microphone = microphone;
+                #[cfg(not(feature = "microphone"))]
+                let from_microphone = false;
+                crate::live::live_main(&config, &opts, &registry, from_microphone)
+            }
             other => Err(crate::error::MimicError::Flag {
                 flag: "--clock",
                 message: format!("{other:?}: allowed \"wall\" or \"stream\""),

@@ -33,6 +33,8 @@ pub mod figures;
 pub mod learned;
 pub mod live;
 pub mod metrics;
+#[cfg(feature = "microphone")]
+pub mod microphone;
 pub mod plan;
 #[cfg(feature = "playback")]
 pub mod playback;

@@ -47,6 +47,52 @@ pub fn live_command(path: &Path, opts: &LiveOptions<'_>, registry: &Registry) ->
     live_from(path, opts, registry, Box::new(std::io::stdin()))
 }
 
+/// `mimic live` from standard input, or from the microphone when `microphone` (a build with
+/// the feature `microphone`; without it the flag does not exist).
+///
+/// # Errors
+/// As [`live_command`].
+pub fn live_main(
+    path: &Path,
+    opts: &LiveOptions<'_>,
+    registry: &Registry,
+    microphone: bool,
+) -> Result<()> {
+    #[cfg(feature = "microphone")]
+    if microphone {
+        return live_from_microphone(path, opts, registry);
+    }
+    let _ = microphone;
+    live_command(path, opts, registry)
+}
+
+/// [`live_command`] on the default microphone (feature `microphone`; `teacher.live = "pcm"`,
+/// captured at `teacher.pcm_rate_hz`).
+///
+/// # Errors
+/// As [`live_command`]; a config that does not read PCM, no input device.
+#[cfg(feature = "microphone")]
+pub fn live_from_microphone(
+    path: &Path,
+    opts: &LiveOptions<'_>,
+    registry: &Registry,
+) -> Result<()> {
+    let cfg = Config::load_with(path, registry)?;
+    let rate = match &cfg.teacher {
+        TeacherInput::Live(l) if l.kind == "pcm" => l.pcm_rate_hz.unwrap_or(16000.0),
+        _ => {
+            return Err(MimicError::Flag {
+                flag: "--microphone",
+                message: format!(
+                    "{}: its [teacher] is not live = \"pcm\"",
+                    cfg.path.display()
+                ),
+            });
+        }
+    };
+    live_from(path, opts, registry, crate::microphone::open(rate)?)
+}
+
 /// [`live_command`] reading `input` instead of standard input.
 ///
 /// # Errors
