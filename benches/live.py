@@ -58,7 +58,7 @@ def audio_config():
 
 
 def run(name, cfg_text, producer):
-    work = tempfile.mkdtemp(prefix=f"mimic-bench-live-{name}-")
+    work = tempfile.mkdtemp(prefix="mimic-bench-live-")
     cfg = os.path.join(work, "live.toml")
     with open(cfg, "w") as f:
         f.write(cfg_text)

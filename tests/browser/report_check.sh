@@ -67,8 +67,17 @@ for cfg in configs/*.toml; do
   out="$root/$art/$name"
   runner=$mimic
   [ "$name" = custom-led ] && runner=$led
-  # A run that learns less than it should exits 1 and still writes its report.
-  "$runner" run "$cfg" --quiet --out "$out" || [ $? -eq 1 ]
+  # A run that learns less than it should exits 1 and still writes its report. A live config
+  # learns from a stream made elsewhere (a plain-Python robot's poses, a sox melody).
+  case "$name" in
+    robot-flower-live)
+      python3 tests/live/pose_stream.py --periods 9 2>/dev/null \
+        | "$mimic" live "$cfg" --clock stream --quiet --out "$out" >/dev/null || [ $? -eq 1 ] ;;
+    audio-melody-live)
+      bash tests/live/melody_pcm.sh 20 \
+        | "$mimic" live "$cfg" --clock stream --quiet --out "$out" >/dev/null || [ $? -eq 1 ] ;;
+    *) "$runner" run "$cfg" --quiet --out "$out" || [ $? -eq 1 ] ;;
+  esac
   result=$(inspect "$out/report.html")
   if ! verdict "$name" "$result"; then
     status=1

@@ -41,13 +41,7 @@ PY
 if ! command -v sox >/dev/null; then
   apt-get update -qq >/dev/null && apt-get install -y -qq sox >/dev/null
 fi
-freq=(0 261.63 329.63 392.00 440.00 523.25 587.33)
-dur=(0 0.40 0.20 0.30 0.20 0.60 0.30)
-for k in $(seq 20); do
-  for m in 1 4 2 6 3 5; do
-    sox -n -r 16000 -b 16 -e signed -c 1 -t raw - synth "${dur[$m]}" triangle "${freq[$m]}" vol 0.5
-  done
-done | "$mimic" live configs/audio-melody-live.toml --clock stream --out "$work/melody" --quiet > /dev/null
+bash tests/live/melody_pcm.sh 20 | "$mimic" live configs/audio-melody-live.toml --clock stream --out "$work/melody" --quiet > /dev/null
 python3 - "$work/melody/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))

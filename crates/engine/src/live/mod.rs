@@ -719,7 +719,7 @@ fn order_of(sigma: &[usize]) -> Vec<usize> {
 }
 
 /// Stream time between asking for a re-made teacher and its taking effect, s.
-pub const REMAKE_DELAY_S: f64 = 0.5;
+pub const REMAKE_DELAY_S: f64 = 2.0;
 
 /// The thread that re-makes teachers.
 struct Remaker {
