@@ -165,6 +165,12 @@ mod tests {
                 .contains("not one number")
         );
         assert!(r.line("{nope").unwrap_err().contains("not a JSON object"));
+        assert!(
+            r.line("t,x")
+                .unwrap_err()
+                .contains("the stream's rows are JSON")
+        );
+        let mut r = RowReader::default();
         assert!(r.line("1,2,3").unwrap_err().contains("before any header"));
         assert!(r.line("x,y").unwrap_err().contains("no column t"));
         assert!(r.line("t,x").unwrap().is_none());
