@@ -138,3 +138,82 @@ fn a_stream_unusable_from_the_start_is_refused_with_exit_status_2() {
     assert!(err.to_string().contains("other units"), "{err}");
     assert!(!out.exists(), "nothing is written for an unusable stream");
 }
+
+/// Rows of a teacher delivered at the wall clock's pace, with a stall of `stall` seconds (no
+/// bytes at all) after `stall_at` seconds, as a sensor that stops reporting would.
+struct PacedRows {
+    rows: Vec<(f64, Vec<f64>)>,
+    next: usize,
+    start: std::time::Instant,
+    stall_at: f64,
+    stall: f64,
+    pending: Vec<u8>,
+}
+
+impl std::io::Read for PacedRows {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        if self.pending.is_empty() {
+            let Some((t, x)) = self.rows.get(self.next) else {
+                return Ok(0);
+            };
+            let skip = *t >= self.stall_at && *t < self.stall_at + self.stall;
+            let due = self.start + std::time::Duration::from_secs_f64(*t);
+            if let Some(wait) = due.checked_duration_since(std::time::Instant::now()) {
+                std::thread::sleep(wait);
+            }
+            self.next += 1;
+            if !skip {
+                let cells: Vec<String> = x.iter().map(|v| v.to_string()).collect();
+                self.pending =
+                    format!("{{\"t\": {t}, \"x\": [{}]}}\n", cells.join(", ")).into_bytes();
+            }
+            if self.pending.is_empty() {
+                return self.read(buf);
+            }
+        }
+        let n = buf.len().min(self.pending.len());
+        buf[..n].copy_from_slice(&self.pending[..n]);
+        self.pending.drain(..n);
+        Ok(n)
+    }
+}
+
+#[test]
+fn a_sensor_that_stops_reporting_is_a_gap_on_the_wall_clock() {
+    let dir = std::env::temp_dir().join(format!("mimic-live-wall-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let cfg = config(
+        &dir,
+        "[network]\nepsilon = 1e-4\ntime_scale_s = 0.02\n[teacher]\nlive = \"activity\"\nmotifs = 3\ngap_s = 0.5\n[learner]\nseed = 2\nsample_rate_hz = 100\n",
+    );
+    // 0.02 s per unit: a period of about 1.2 s; 9 s of rows at 100 Hz, none from 4 s to 6.5 s.
+    let rows: Vec<(f64, Vec<f64>)> = teacher_rows(&[1, 3, 2], &[0.3, 0.5, 0.4], 450.0, 2.0)
+        .into_iter()
+        .map(|(t, x)| (t * 0.02, x))
+        .collect();
+    let out = dir.join("out");
+    let input = PacedRows {
+        rows,
+        next: 0,
+        start: std::time::Instant::now(),
+        stall_at: 4.0,
+        stall: 2.5,
+        pending: Vec::new(),
+    };
+    let _ = live_from(
+        &cfg,
+        &LiveOptions {
+            clock: engine::live::LiveClock::Wall,
+            out: Some(&out),
+            quiet: true,
+        },
+        &Registry::default(),
+        Box::new(input),
+    );
+    let s = summary(&out);
+    let f = &s["live"]["faults"];
+    assert_eq!(f["gaps"].as_u64(), Some(1), "{f}");
+    let gap = f["longest_gap_s"].as_f64().unwrap();
+    assert!((gap - 2.51).abs() < 0.02, "{f}");
+    assert_eq!(s["live"]["clock"], "wall");
+}
