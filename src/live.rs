@@ -244,7 +244,7 @@ pub fn live_from(
         teacher: seen_teacher,
         heard: None,
     };
-    let live_json = live_section(spec, opts.clock, listening, &report);
+    let live_json = live_section(spec, opts.clock, listening, &report, outcome.stop.name());
     let Targets {
         recorder,
         gamma: gamma_csv,
@@ -346,12 +346,14 @@ fn live_section(
     clock: LiveClock,
     listening: engine::plugin::Listening,
     report: &engine::live::LiveReport,
+    stopped: &str,
 ) -> serde_json::Value {
     let ms = |q: f64| report.latency.quantile(q).map(|s| s * 1e3);
     serde_json::json!({
         "input": spec.kind,
         "clock": clock,
-        "ended": report.end.as_ref().map_or("end_of_stream".to_string(), |e| match e {
+        // How the stream ended; a run stopped by Ctrl-C between two reads ends as the run did.
+        "ended": report.end.as_ref().map_or(stopped.to_string(), |e| match e {
             StreamEnd::EndOfStream => "end_of_stream".into(),
             StreamEnd::Interrupted => "interrupted".into(),
             StreamEnd::Unusable(w) => format!("unusable: {w}"),

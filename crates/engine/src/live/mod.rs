@@ -468,8 +468,13 @@ impl LiveTeacher {
     /// The wall clock passed an instant's gap limit with no data.
     fn wall_gap(&mut self, t_s: f64) {
         if self.in_wall_gap.is_none() {
-            self.in_wall_gap = Some(self.last_t.unwrap_or(0.0).min(t_s));
+            let since = self.last_t.unwrap_or(0.0).min(t_s);
+            self.in_wall_gap = Some(since);
             self.report().faults.gaps += 1;
+            eprintln!(
+                "mimic live: no observation since {since:.3} s of stream for over {:.3} s: the learner holds, its network acts on",
+                self.gap_s()
+            );
         }
     }
 
@@ -595,10 +600,15 @@ impl LiveTeacher {
             && t - last > gap_limit
         {
             self.gap = Some((last, t));
+            let resumed = self.in_wall_gap.is_some();
             let mut r = self.report();
-            if self.in_wall_gap.is_none() {
+            if !resumed {
                 r.faults.gaps += 1;
             }
+            eprintln!(
+                "mimic live: a gap of {:.3} s in the stream ({last:.3} s to {t:.3} s): the learner held through it",
+                t - last
+            );
             r.faults.gap_s += t - last;
             r.faults.longest_gap_s = r.faults.longest_gap_s.max(t - last);
         }
