@@ -281,11 +281,11 @@ fn sweep_command(args: SweepArgs) -> Result<()> {
         refuse_non_file(&out)?;
         let rows = text.lines().count() - 1;
         crate::sweep::replace_file(&out, &text)?;
-        println!(
+        crate::outln!(
             "wrote {} ({rows} teachers from {} parts)",
             out.display(),
             parts.len()
-        );
+        )?;
         return Ok(());
     }
     let f = args.run;
@@ -321,7 +321,7 @@ fn sweep_command(args: SweepArgs) -> Result<()> {
         });
     }
     let rows: Vec<crate::sweep::SweepRow> = outcome.rows.into_iter().map(|(_, r)| r).collect();
-    print!("{}", crate::sweep::table(&rows, &sizes));
+    crate::console::out(&crate::sweep::table(&rows, &sizes))?;
     if !f.quiet {
         let part = if shard.count > 1 {
             format!(", shard {}", shard.label())
@@ -333,11 +333,11 @@ fn sweep_command(args: SweepArgs) -> Result<()> {
         } else {
             String::new()
         };
-        println!(
+        crate::outln!(
             "wrote {} ({} teachers{part}{kept})",
             f.out.display(),
             rows.len()
-        );
+        )?;
     }
     Ok(())
 }
@@ -381,7 +381,7 @@ fn play_command(path: &std::path::Path) -> Result<()> {
             flag: "play",
             message: e.to_string(),
         })?;
-        println!("playing {} ({:.1} s)", file.display(), audio.duration_s());
+        crate::outln!("playing {} ({:.1} s)", file.display(), audio.duration_s())?;
         crate::playback::play(&audio.to_mono(), audio.sample_rate)?;
     }
     Ok(())
@@ -418,23 +418,23 @@ pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
             allow_large,
         } => crate::config::Config::load_with(&config, &registry)
             .and_then(|cfg| crate::plan::plan(&cfg, allow_large).map(|_| cfg))
-            .map(|cfg| {
-                println!("{}: ok ({} motifs)", cfg.path.display(), cfg.n());
-            }),
+            .and_then(|cfg| crate::outln!("{}: ok ({} motifs)", cfg.path.display(), cfg.n())),
         Command::Durations {
             order,
             alpha,
             epsilon,
             time_scale,
-        } => durations_json(&order, &alpha, epsilon, time_scale)
-            .map(|v| println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())),
+        } => durations_json(&order, &alpha, epsilon, time_scale).and_then(|v| {
+            crate::outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())
+        }),
         Command::Calibrate {
             order,
             durations,
             epsilon,
             time_scale,
-        } => calibrate_json(&order, &durations, epsilon, time_scale)
-            .map(|v| println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())),
+        } => calibrate_json(&order, &durations, epsilon, time_scale).and_then(|v| {
+            crate::outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())
+        }),
         #[cfg(feature = "playback")]
         Command::Play { config } => play_command(&config),
         Command::Drive {
@@ -487,7 +487,7 @@ pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::console::warn(&format!("error: {e}"));
             std::process::ExitCode::from(e.exit_code())
         }
     }

@@ -93,10 +93,10 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
     };
     let result = run_observed(&cfg, &folder, &options, &mut [])?;
     if json {
-        println!(
+        crate::outln!(
             "{}",
             serde_json::to_string_pretty(&result.summary).unwrap_or_default()
-        );
+        )?;
     } else if !quiet {
         let t = &result.summary.teacher;
         let seconds = |v: &[f64]| {
@@ -108,37 +108,37 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
         let or_dash = |v: Option<f64>, digits: usize| {
             v.map_or_else(|| "—".to_string(), |v| format!("{v:.digits$}"))
         };
-        println!(
+        crate::outln!(
             "teacher  order {}  period {:.4} s",
             order_text(&t.order),
             t.period_s
-        );
-        println!("         durations_s {}", seconds(&t.durations_s));
+        )?;
+        crate::outln!("         durations_s {}", seconds(&t.durations_s))?;
         if let (Some(l), Some(r), Some(tm)) = (
             &result.summary.learner,
             &result.summary.rewiring,
             &result.summary.timing,
         ) {
-            println!(
+            crate::outln!(
                 "learner  order {}  iterations {} (bound {})  phase {}",
                 order_text(&l.order),
                 r.iterations
                     .map_or_else(|| "—".to_string(), |k| k.to_string()),
                 r.bound,
                 l.phase
-            );
-            println!(
+            )?;
+            crate::outln!(
                 "         max |γ−α| {:.3e}  κ {} per model unit  periods to 1e-3 {}",
                 tm.max_gamma_error,
                 or_dash(tm.kappa, 5),
                 or_dash(tm.periods_to_1e_3, 2)
-            );
+            )?;
         }
-        println!(
+        crate::outln!(
             "wrote    {}/ ({})",
             result.out.display(),
             result.summary.files.join(", ")
-        );
+        )?;
     }
     if result.summary.stopped == "interrupted" {
         return Err(crate::error::MimicError::Interrupted {

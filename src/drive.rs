@@ -102,6 +102,7 @@ pub fn drive_command(opts: &DriveOptions, registry: &Registry) -> Result<()> {
         start: Instant::now(),
         stop: stop.clone(),
         closed: false,
+        failed: None,
         t: 0.0,
     };
     Run::new(
@@ -113,7 +114,13 @@ pub fn drive_command(opts: &DriveOptions, registry: &Registry) -> Result<()> {
     .samples(ticks - 1)
     .run()?;
     live.finish();
-    Ok(())
+    match live.failed.take() {
+        Some(source) => Err(MimicError::Write {
+            path: "standard output".into(),
+            source,
+        }),
+        None => Ok(()),
+    }
 }
 
 fn no_live(cfg: &Config) -> MimicError {
@@ -176,6 +183,7 @@ struct Live<'a> {
     start: Instant,
     stop: Arc<AtomicBool>,
     closed: bool,
+    failed: Option<std::io::Error>,
     t: f64,
 }
 
@@ -208,13 +216,16 @@ impl Observer for Live<'_> {
             std::thread::sleep(wait);
         }
         self.t = s.t_s;
-        if self
+        if let Err(e) = self
             .out
             .write_all(line.as_bytes())
             .and_then(|()| self.out.flush())
-            .is_err()
         {
             self.closed = true;
+            // A reader that went away is the normal end; any other failure is an error.
+            if e.kind() != std::io::ErrorKind::BrokenPipe {
+                self.failed = Some(e);
+            }
             self.stop.store(true, Ordering::Relaxed);
         }
     }

@@ -27,6 +27,7 @@ pub mod activity;
 pub mod cli;
 pub mod command;
 pub mod config;
+pub mod console;
 pub mod drive;
 pub mod error;
 pub mod figures;

@@ -270,7 +270,7 @@ pub fn live_from(
     let s = &result.summary;
     if !opts.quiet {
         if let (Some(l), Some(r)) = (&s.learner, &s.rewiring) {
-            eprintln!(
+            crate::console::warn(&format!(
                 "mimic live: {} after {:.1} s of stream ({} observations): teacher seen {}; learner {} ({} iterations, phase {}); wrote {}/",
                 s.stopped,
                 report.last_t_s,
@@ -280,7 +280,7 @@ pub fn live_from(
                 r.iterations.map_or_else(|| "—".into(), |k| k.to_string()),
                 l.phase,
                 result.out.display()
-            );
+            ));
         }
     }
     if s.stopped == "interrupted" {
@@ -408,13 +408,14 @@ impl Commands {
             return;
         }
         let mut out = self.out.lock();
-        if out
-            .write_all(line.as_bytes())
-            .and_then(|()| out.flush())
-            .is_err()
-        {
-            // The reader has gone: the learner learns on, silently.
+        if let Err(e) = out.write_all(line.as_bytes()).and_then(|()| out.flush()) {
+            // The reader has gone: the learner learns on, silently; another failure is said.
             self.closed = true;
+            if e.kind() != std::io::ErrorKind::BrokenPipe {
+                crate::console::warn(&format!(
+                    "mimic live: cannot write the commands to standard output ({e}); the learner learns on"
+                ));
+            }
         }
     }
 

@@ -61,7 +61,7 @@ fn start(rate_hz: f64, bytes: Sender<Vec<u8>>) -> std::result::Result<cpal::Stre
         pos: 0.0,
         last: 0.0,
     };
-    let err = |e| eprintln!("mimic live: microphone: {e}");
+    let err = |e| crate::console::warn(&format!("mimic live: microphone: {e}"));
     let stream = match config.sample_format() {
         cpal::SampleFormat::F32 => device.build_input_stream::<f32, _, _>(
             config.into(),

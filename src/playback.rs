@@ -56,7 +56,7 @@ pub fn play(samples: &[f32], rate: u32) -> Result<()> {
                     *p = pos;
                 }
             },
-            |e| eprintln!("audio stream error: {e}"),
+            |e| crate::console::warn(&format!("audio stream error: {e}")),
             None,
         )
         .map_err(|e| fail(format!("cannot open an f32 output stream: {e}")))?;

@@ -30,6 +30,14 @@ use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, sync_channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
+/// A line on standard error, best effort (a standard error that cannot be written loses it).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+    }};
+}
+
 /// How a stream is cut into units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Framing {
@@ -471,7 +479,7 @@ impl LiveTeacher {
             let since = self.last_t.unwrap_or(0.0).min(t_s);
             self.in_wall_gap = Some(since);
             self.report().faults.gaps += 1;
-            eprintln!(
+            say!(
                 "mimic live: no observation since {since:.3} s of stream for over {:.3} s: the learner holds, its network acts on",
                 self.gap_s()
             );
@@ -556,9 +564,9 @@ impl LiveTeacher {
         r.faults.malformed += 1;
         if r.faults.malformed_lines.len() < PRINTED_FAULTS {
             r.faults.malformed_lines.push(line);
-            eprintln!("mimic live: line {line} skipped: {why}");
+            say!("mimic live: line {line} skipped: {why}");
         } else if r.faults.malformed == PRINTED_FAULTS + 1 {
-            eprintln!("mimic live: more lines skipped (only counted from now on)");
+            say!("mimic live: more lines skipped (only counted from now on)");
         }
     }
 
@@ -605,7 +613,7 @@ impl LiveTeacher {
             if !resumed {
                 r.faults.gaps += 1;
             }
-            eprintln!(
+            say!(
                 "mimic live: a gap of {:.3} s in the stream ({last:.3} s to {t:.3} s): the learner held through it",
                 t - last
             );
