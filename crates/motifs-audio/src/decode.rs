@@ -21,6 +21,9 @@ pub fn decode(bytes: &[u8], name: &str) -> Result<Audio, WavError> {
         path: name.into(),
         why,
     };
+    if let Some(why) = riff_fault(bytes) {
+        return Err(fail(why));
+    }
     let mut hint = Hint::new();
     if let Some(ext) = std::path::Path::new(name)
         .extension()
@@ -102,4 +105,46 @@ pub fn decode(bytes: &[u8], name: &str) -> Result<Audio, WavError> {
     } else {
         audio
     })
+}
+
+/// A RIFF/WAVE header the decoder would not survive (it panics on a sample rate of 0): its
+/// `fmt ` chunk's sample rate and channels must not be 0.
+fn riff_fault(bytes: &[u8]) -> Option<String> {
+    if bytes.len() < 12 || &bytes[0..4] != b"RIFF" || &bytes[8..12] != b"WAVE" {
+        return None;
+    }
+    let mut at = 12;
+    while at + 8 <= bytes.len() {
+        let id = &bytes[at..at + 4];
+        let size = u32::from_le_bytes([bytes[at + 4], bytes[at + 5], bytes[at + 6], bytes[at + 7]])
+            as usize;
+        if id == b"fmt " {
+            let body = bytes.get(at + 8..at + 8 + size.min(16))?;
+            if body.len() < 8 {
+                return Some("its fmt chunk is shorter than a WAV header's 16 bytes".into());
+            }
+            let channels = u16::from_le_bytes([body[2], body[3]]);
+            let rate = u32::from_le_bytes([body[4], body[5], body[6], body[7]]);
+            if channels == 0 {
+                return Some("its header says 0 channels".into());
+            }
+            if rate == 0 {
+                return Some("its header says a sample rate of 0 Hz: allowed a rate > 0".into());
+            }
+            return None;
+        }
+        at = at.checked_add(8 + size + size % 2)?;
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_wav_header_at_rate_0_is_refused_before_decoding() {
+        let mut wav = b"RIFF\0\0\0\0WAVEfmt \x10\0\0\0\x01\0\x01\0\0\0\0\0".to_vec();
+        wav.extend_from_slice(&[0; 8]);
+        let err = super::decode(&wav, "r0.wav").unwrap_err().to_string();
+        assert!(err.contains("sample rate of 0 Hz"), "{err}");
+    }
 }

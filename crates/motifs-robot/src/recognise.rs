@@ -30,6 +30,11 @@ use std::path::Path;
 /// that much evidence over staying, a few samples' worth at the estimated spreads.
 const SWITCH_PENALTY: f64 = 25.0;
 
+/// The closest spacing of a path's samples, s (a 10 kHz camera or motion capture).
+pub const MIN_PATH_STEP_S: f64 = 1e-4;
+/// The widest, s.
+pub const MAX_PATH_STEP_S: f64 = 60.0;
+
 /// Half-width of the derivative window for recognition, s.
 const RECOGNITION_HALF_WINDOW_S: f64 = 1.0;
 
@@ -117,6 +122,13 @@ pub fn read_path(path: &Path) -> Result<SampledPath, String> {
         return Err(format!(
             "{name}: has {} samples: a path needs at least two periods of its motifs",
             t.len()
+        ));
+    }
+    // The recognition window spans ±1 s of samples: the spacing bounds its size.
+    let h = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+    if !(MIN_PATH_STEP_S..=MAX_PATH_STEP_S).contains(&h) {
+        return Err(format!(
+            "{name}: its samples are {h:e} s apart: allowed {MIN_PATH_STEP_S} s (a 10 kHz camera) to {MAX_PATH_STEP_S} s"
         ));
     }
     Ok(SampledPath { t, points: pts })
