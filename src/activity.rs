@@ -28,11 +28,8 @@ pub const MIN_DWELL: usize = 3;
 /// A file that cannot be read or whose header is not `t,x1,…,xn` with n ≥ 3, in words that
 /// name the file.
 pub fn motif_count(path: &Path) -> Result<usize, String> {
-    use std::io::BufRead;
-    let mut first = String::new();
-    std::fs::File::open(path)
-        .and_then(|f| std::io::BufReader::new(f).read_line(&mut first))
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    engine::input::check_file(path, engine::input::TABLE_BYTES)?;
+    let first = engine::input::first_line(path)?;
     header(path, &first)
 }
 
@@ -77,8 +74,7 @@ fn header(path: &Path, line: &str) -> Result<usize, String> {
 /// back), a row with another number of columns, a neuron that is never on, switches that do
 /// not follow one cycle, fewer than two complete periods; each names the file and the line.
 pub fn read(path: &Path, n: usize) -> Result<HeardRecording, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let text = engine::input::read_text(path, engine::input::TABLE_BYTES)?;
     let mut lines = text.lines();
     let found = header(path, lines.next().unwrap_or(""))?;
     if found != n {

@@ -141,7 +141,7 @@ fn learned_config(dir: &Path, registry: &Registry) -> Result<Config> {
         flag: "--learned",
         message: format!("{}: {message}", file.display()),
     };
-    let text = std::fs::read_to_string(&file).map_err(|e| bad(e.to_string()))?;
+    let text = engine::input::read_text(&file, engine::input::TABLE_BYTES).map_err(bad)?;
     let s: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
     let field = |v: &serde_json::Value, what: &str| -> Result<Vec<f64>> {
         v.as_array()

@@ -281,9 +281,11 @@ impl Config {
     /// # Errors
     /// As [`Config::load`].
     pub fn load_with(path: &Path, registry: &Registry) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| MimicError::Read {
-            path: path.to_path_buf(),
-            source,
+        let text = engine::input::read_text(path, engine::input::CONFIG_BYTES).map_err(|why| {
+            MimicError::Read {
+                path: path.to_path_buf(),
+                source: std::io::Error::other(why),
+            }
         })?;
         Self::parse_with(path, &text, registry)
     }

@@ -81,9 +81,11 @@ pub fn parse_row(line: &str) -> std::result::Result<(usize, SweepRow), String> {
 /// # Errors
 /// A file that cannot be read, another header, or a line that does not parse (named by line).
 pub fn read_rows(path: &Path) -> Result<(Vec<(usize, SweepRow)>, bool)> {
-    let text = std::fs::read_to_string(path).map_err(|e| MimicError::Flag {
-        flag: "--out",
-        message: format!("{}: cannot read it: {e}", path.display()),
+    let text = engine::input::read_text(path, engine::input::TABLE_BYTES).map_err(|e| {
+        MimicError::Flag {
+            flag: "--out",
+            message: e,
+        }
     })?;
     let bad = |line: usize, what: String| MimicError::Flag {
         flag: "--out",

@@ -28,6 +28,7 @@ pub mod clock;
 pub mod config;
 pub mod conformance;
 pub mod error;
+pub mod input;
 pub mod layout;
 pub mod live;
 pub mod observation;

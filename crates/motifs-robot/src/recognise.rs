@@ -56,7 +56,7 @@ const RECOGNITION_HALF_WINDOW_S: f64 = 1.0;
 /// does not advance evenly; each names the file and the line.
 pub fn read_path(path: &Path) -> Result<SampledPath, String> {
     let name = path.display();
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {name}: {e}"))?;
+    let text = engine::input::read_text(path, engine::input::TABLE_BYTES)?;
     let mut lines = text.lines();
     let head: Vec<&str> = lines
         .next()

@@ -1,0 +1,98 @@
+//! Files that cannot be what mimic reads — devices, FIFOs, a path sampled 1e-20 s apart, a
+//! WAV at 0 Hz — are refused at once with a message that names them (exit status 2), never
+//! read until memory runs out, never waited on, never a panic.
+
+use std::process::Command;
+
+fn mimic(args: &[&str]) -> (Option<i32>, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mimic"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn dir() -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("mimic-hostile-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const TABLE: &str = "[backend]\nkind = \"robot\"\n[[backend.motifs]]\nkind = \"straight\"\nspeed_mps = 0.1\n[[backend.motifs]]\nkind = \"left\"\nspeed_mps = 0.1\nradius_m = 0.2\n[[backend.motifs]]\nkind = \"right\"\nspeed_mps = 0.1\nradius_m = 0.2\n";
+
+#[test]
+fn devices_and_fifos_are_refused_before_reading() {
+    if !std::path::Path::new("/dev/zero").exists() {
+        return;
+    }
+    let d = dir();
+    let activity = d.join("activity.toml");
+    std::fs::write(&activity, "[teacher]\nactivity = \"/dev/zero\"\n").unwrap();
+    let path = d.join("path.toml");
+    std::fs::write(&path, format!("[teacher]\npath = \"/dev/zero\"\n{TABLE}")).unwrap();
+    let fifo = d.join("fifo.toml");
+    let _ = std::fs::remove_file(&fifo);
+    let made = Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|s| s.success());
+    let mut cases: Vec<Vec<String>> = vec![
+        vec!["check".into(), "/dev/zero".into()],
+        vec!["check".into(), activity.display().to_string()],
+        vec!["check".into(), path.display().to_string()],
+        vec![
+            "sweep".into(),
+            "merge".into(),
+            "/dev/zero".into(),
+            "--out".into(),
+            d.join("m.csv").display().to_string(),
+        ],
+    ];
+    if made {
+        cases.push(vec!["check".into(), fifo.display().to_string()]);
+    }
+    for args in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, err) = mimic(&args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains("is not a regular file"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn a_path_sampled_1e_20_s_apart_is_refused() {
+    let d = dir();
+    let csv = d.join("tiny.csv");
+    let rows: String = (0..20)
+        .map(|k| format!("{},{},0\n", k as f64 * 1e-20, k as f64 * 1e-3))
+        .collect();
+    std::fs::write(&csv, format!("t,x,y\n{rows}")).unwrap();
+    let cfg = d.join("tiny.toml");
+    std::fs::write(&cfg, format!("[teacher]\npath = \"tiny.csv\"\n{TABLE}")).unwrap();
+    let (code, err) = mimic(&["check", cfg.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("1e-20 s apart: allowed 0.0001 s"), "{err}");
+}
+
+#[test]
+fn a_wav_at_0_hz_is_refused() {
+    let d = dir();
+    // A 24-bit mono WAV header (read by the general decoder) whose sample rate is 0.
+    let mut wav =
+        b"RIFF\x2c\0\0\0WAVEfmt \x10\0\0\0\x01\0\x01\0\0\0\0\0\0\0\0\0\x03\0\x18\0data\x06\0\0\0"
+            .to_vec();
+    wav.extend_from_slice(&[0; 6]);
+    std::fs::write(d.join("r0.wav"), &wav).unwrap();
+    let cfg = d.join("r0.toml");
+    std::fs::write(
+        &cfg,
+        "[teacher]\nrecording = \"r0.wav\"\n[backend]\nkind = \"audio\"\n[[backend.motifs]]\nkind = \"tone\"\nhz = 440\n[[backend.motifs]]\nkind = \"tone\"\nhz = 550\n[[backend.motifs]]\nkind = \"tone\"\nhz = 660\n",
+    )
+    .unwrap();
+    let (code, err) = mimic(&["check", cfg.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("0 Hz") && !err.contains("panicked"), "{err}");
+}
