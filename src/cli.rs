@@ -355,6 +355,21 @@ fn refuse_non_file(out: &std::path::Path) -> Result<()> {
             ),
         });
     }
+    // Only a sweep CSV mimic wrote (its header) is replaced: never a user's other file.
+    if std::fs::metadata(out).is_ok_and(|m| m.len() > 0) {
+        let first = engine::input::first_line(out).unwrap_or_default();
+        if first.trim_end() != crate::sweep::HEADER {
+            return Err(MimicError::Flag {
+                flag: "--out",
+                message: format!(
+                    "{}: exists and is not a sweep CSV mimic wrote (its first line is {:?}, not the header {:?}): refusing to replace it; give another --out or move the file",
+                    out.display(),
+                    first.trim_end().chars().take(60).collect::<String>(),
+                    crate::sweep::HEADER
+                ),
+            });
+        }
+    }
     Ok(())
 }
 

@@ -96,3 +96,33 @@ fn a_wav_at_0_hz_is_refused() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("0 Hz") && !err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn a_sweep_never_replaces_a_file_it_did_not_write() {
+    let d = dir();
+    let precious = d.join("precious.txt");
+    std::fs::write(&precious, "my notes\n").unwrap();
+    let out = precious.to_str().unwrap();
+    let part = d.join("part.csv");
+    let _ = std::fs::remove_file(&part);
+    let part = part.to_str().unwrap();
+    assert_eq!(
+        mimic(&[
+            "sweep", "--n", "3", "--count", "1", "--quiet", "--out", part
+        ])
+        .0,
+        Some(0)
+    );
+    for args in [
+        vec!["sweep", "--n", "3", "--count", "1", "--quiet", "--out", out],
+        vec!["sweep", "merge", part, "--out", out],
+    ] {
+        let (code, err) = mimic(&args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("is not a sweep CSV mimic wrote"),
+            "{args:?}: {err}"
+        );
+        assert_eq!(std::fs::read_to_string(&precious).unwrap(), "my notes\n");
+    }
+}
