@@ -352,20 +352,59 @@ fn bounding_box(path: &[PathSample]) -> [f64; 4] {
     b
 }
 
+/// The largest share of the teacher's last `window` samples whose motif the learner's path
+/// shows `lag` samples earlier, over lags 0..=window. Both motif sequences are runs of one
+/// motif, so the agreement is a sum of one trapezoid in the lag per pair of runs of the same
+/// motif: piecewise linear, its maximum at a lag where some run edge meets another (or at the
+/// ends). Those lags alone are evaluated, each exactly: O(runs²) per lag instead of O(window),
+/// the same counts as sample by sample (tested), however high the control rate.
 fn motif_agreement(teacher: &[PathSample], learner: &[PathSample], window: usize) -> Option<f64> {
     let m = teacher.len().min(learner.len());
     if m < 2 * window || window == 0 {
         return None;
     }
     let start = m - window;
-    (0..=window)
-        .map(|lag| {
-            (start..m)
-                .filter(|&s| teacher[s].motif == learner[s - lag].motif)
-                .count() as f64
-                / window as f64
+    let t_runs = runs(teacher.iter().map(|p| p.motif), start, m);
+    // Learner samples s − lag for s in start..m and lag in 0..=window.
+    let l_runs = runs(learner.iter().map(|p| p.motif), start - window, m);
+    let mut lags = vec![0i64, window as i64];
+    for &(_, a0, a1) in &t_runs {
+        for &(_, b0, b1) in &l_runs {
+            // Overlap of [a0, a1) with [b0 + lag, b1 + lag) changes slope where edges meet.
+            for lag in [a0 - b0, a0 - b1, a1 - b0, a1 - b1] {
+                if (0..=window as i64).contains(&lag) {
+                    lags.push(lag);
+                }
+            }
+        }
+    }
+    lags.sort_unstable();
+    lags.dedup();
+    lags.iter()
+        .map(|&lag| {
+            let mut agree = 0i64;
+            for &(ma, a0, a1) in &t_runs {
+                for &(mb, b0, b1) in &l_runs {
+                    if ma == mb {
+                        agree += (a1.min(b1 + lag) - a0.max(b0 + lag)).max(0);
+                    }
+                }
+            }
+            agree as f64 / window as f64
         })
         .reduce(f64::max)
+}
+
+/// Runs (motif, start, end) of the motifs of samples `from..to`, indices absolute.
+fn runs(motifs: impl Iterator<Item = usize>, from: usize, to: usize) -> Vec<(usize, i64, i64)> {
+    let mut out: Vec<(usize, i64, i64)> = Vec::new();
+    for (k, motif) in motifs.enumerate().skip(from).take(to - from) {
+        match out.last_mut() {
+            Some(r) if r.0 == motif => r.2 = k as i64 + 1,
+            _ => out.push((motif, k as i64, k as i64 + 1)),
+        }
+    }
+    out
 }
 
 /// Write the paths, the distance and the picture; return the metric section.
@@ -818,4 +857,69 @@ fn best_lag(teacher: &[f64], learner: &[f64], end: usize, window: usize) -> usiz
     (0..=window)
         .min_by(|&a, &b| cost(a).total_cmp(&cost(b)))
         .unwrap_or(0)
+}
+
+#[cfg(test)]
+mod agreement_tests {
+    use super::*;
+
+    fn path(motifs: &[usize]) -> Vec<PathSample> {
+        motifs
+            .iter()
+            .enumerate()
+            .map(|(k, &motif)| PathSample {
+                t: k as f64,
+                pose: crate::Pose::default(),
+                motif,
+                command: crate::WheelCommand {
+                    speed: crate::units::MetersPerSecond(0.1),
+                    turn_rate: crate::units::RadiansPerSecond(0.0),
+                },
+            })
+            .collect()
+    }
+
+    fn brute(teacher: &[PathSample], learner: &[PathSample], window: usize) -> Option<f64> {
+        let m = teacher.len().min(learner.len());
+        if m < 2 * window || window == 0 {
+            return None;
+        }
+        let start = m - window;
+        (0..=window)
+            .map(|lag| {
+                (start..m)
+                    .filter(|&s| teacher[s].motif == learner[s - lag].motif)
+                    .count() as f64
+                    / window as f64
+            })
+            .reduce(f64::max)
+    }
+
+    #[test]
+    fn runs_give_the_sample_by_sample_agreement() {
+        let mut seed = 7u64;
+        let mut next = |k: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % k
+        };
+        for _ in 0..200 {
+            let len = 20 + next(200) as usize;
+            let mut seq = |flip: u64| {
+                let mut m = next(4) as usize;
+                (0..len)
+                    .map(|_| {
+                        if next(flip) == 0 {
+                            m = next(4) as usize;
+                        }
+                        m
+                    })
+                    .collect::<Vec<_>>()
+            };
+            let (a, b) = (path(&seq(9)), path(&seq(5)));
+            let window = 1 + next(len as u64 / 2) as usize;
+            assert_eq!(motif_agreement(&a, &b, window), brute(&a, &b, window));
+        }
+    }
 }
