@@ -10,7 +10,6 @@
 use crate::config::{Config, TeacherConfig, TeacherInput, TeacherRhythm};
 use crate::error::{MimicError, Result};
 use crate::registry::Registry;
-use crate::teacher::Teacher;
 use engine::plugin::LiveDevice;
 use engine::{Clock, Observer, Run, Sample, TeacherSource};
 use std::io::Write;
@@ -73,8 +72,12 @@ pub fn drive_command(opts: &DriveOptions, registry: &Registry) -> Result<()> {
             });
         }
     };
-    let prepared = cfg.prepare()?;
-    let teacher = Teacher::from_config(&cfg, &prepared.teacher)?;
+    // What `mimic run` would refuse (a time scale of 5e-324 s, a period no sample resolves),
+    // `drive` refuses too, before it spins on it.
+    let crate::plan::Plan {
+        prepared: _,
+        teacher,
+    } = crate::plan::plan(&cfg, true)?;
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
     // A second handler cannot be installed in one process; the first one serves.
