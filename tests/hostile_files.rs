@@ -126,3 +126,38 @@ fn a_sweep_never_replaces_a_file_it_did_not_write() {
         assert_eq!(std::fs::read_to_string(&precious).unwrap(), "my notes\n");
     }
 }
+
+#[test]
+fn drive_refuses_a_learned_time_scale_no_sample_resolves() {
+    let d = dir();
+    let run = d.join("run");
+    let _ = std::fs::remove_dir_all(&run);
+    let cfg = d.join("robot.toml");
+    std::fs::write(
+        &cfg,
+        format!("[teacher]\norder = [1, 3, 2]\ndurations_s = [4.0, 5.0, 6.0]\n[learner]\nseed = 1\n[run]\nperiods = 6\n{TABLE}"),
+    )
+    .unwrap();
+    let (code, err) = mimic(&[
+        "run",
+        cfg.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert!(code == Some(0) || code == Some(1), "{err}");
+    let file = run.join("summary.json");
+    let mut s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    s["network"]["time_scale_s"] = serde_json::json!(5e-324);
+    std::fs::write(&file, s.to_string()).unwrap();
+    let (code, err) = mimic(&[
+        "drive",
+        "--learned",
+        run.to_str().unwrap(),
+        "--seconds",
+        "1",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("shorter than two sample intervals"), "{err}");
+}
