@@ -33,6 +33,9 @@ pub fn motif_count(path: &Path) -> Result<usize, String> {
     header(path, &first)
 }
 
+/// The largest |x| an activity CSV may hold.
+pub const MAX_ACTIVITY: f64 = 10.0;
+
 fn header(path: &Path, line: &str) -> Result<usize, String> {
     let cells: Vec<&str> = line.trim().split(',').map(str::trim).collect();
     let n = cells.len().saturating_sub(1);
@@ -109,6 +112,16 @@ pub fn read(path: &Path, n: usize) -> Result<HeardRecording, String> {
                 format!("x{c}")
             };
             match cell.parse::<f64>() {
+                // A WLC network's activity stays below about 1 + ε; a sensor's noise adds a
+                // little. Anything past ±10 is another quantity (or another unit).
+                Ok(v) if c > 0 && v.is_finite() && v.abs() > MAX_ACTIVITY => {
+                    return Err(at(
+                        line_no,
+                        format!(
+                            "{name} = {cell} is no WLC activity (allowed −{MAX_ACTIVITY} ≤ x ≤ {MAX_ACTIVITY}; a network's x stays below about 1 + ε): the file is in other units"
+                        ),
+                    ));
+                }
                 Ok(v) if v.is_finite() => values.push(v),
                 _ => {
                     return Err(at(

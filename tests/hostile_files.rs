@@ -161,3 +161,24 @@ fn drive_refuses_a_learned_time_scale_no_sample_resolves() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("shorter than two sample intervals"), "{err}");
 }
+
+#[test]
+fn an_activity_in_other_units_is_refused() {
+    let d = dir();
+    let rows: String = (0..400)
+        .map(|k| format!("{},{},{},{}\n", k as f64 * 0.1, 1e300, 5e299, 2e299))
+        .collect();
+    std::fs::write(d.join("huge.csv"), format!("t,x1,x2,x3\n{rows}")).unwrap();
+    let cfg = d.join("huge.toml");
+    std::fs::write(
+        &cfg,
+        "[teacher]\nactivity = \"huge.csv\"\n[learner]\nseed = 1\n",
+    )
+    .unwrap();
+    let (code, err) = mimic(&["check", cfg.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("huge.csv:2: x1 = 1e300 is no WLC activity"),
+        "{err}"
+    );
+}
