@@ -166,7 +166,7 @@ fn drive_refuses_a_learned_time_scale_no_sample_resolves() {
 fn an_activity_in_other_units_is_refused() {
     let d = dir();
     let rows: String = (0..400)
-        .map(|k| format!("{},{},{},{}\n", k as f64 * 0.1, 1e300, 5e299, 2e299))
+        .map(|k| format!("{},{:e},{:e},{:e}\n", k as f64 * 0.1, 1e300, 5e299, 2e299))
         .collect();
     std::fs::write(d.join("huge.csv"), format!("t,x1,x2,x3\n{rows}")).unwrap();
     let cfg = d.join("huge.toml");
