@@ -21,7 +21,7 @@ use engine::live::{
     StreamEnd,
 };
 use engine::plugin::{LiveDevice, StageSetup};
-use engine::{Clock, Observation, Observer, OutputDir, Role, Run, Sample, TeacherSource};
+use engine::{Clock, Observation, Observer, OutputDir, Run, Sample, TeacherSource};
 use std::io::Write;
 use std::path::Path;
 use std::sync::Arc;
@@ -175,28 +175,21 @@ pub fn live_from(
     });
     let device = cfg.backend.as_ref().and_then(|b| b.backend.live());
     let mut commands = Commands::new(device, rate, report.clone());
-    let mut lc = learning::LearnerConfig::new(cfg.epsilon, gamma0);
-    lc.kept_tuning_reports = Some(crate::session::KEPT_TUNING_REPORTS);
-    lc.initial_order = section
-        .initial_order
-        .as_ref()
-        .map(|o| o.iter().map(|j| j - 1).collect());
     let mut run = Run::new(
         TeacherSource::Live(Box::new(teacher)),
         Clock::rate(rate, scale),
     )
-    .learner(learning::Learner::new(lc)?, Observation::exact())
+    .learner(
+        crate::session::learner(&cfg, section, gamma0)?,
+        Observation::exact(),
+    )
     .interrupt(interrupt)
     .observer(&mut targets)
     .observer(&mut activity)
     .observer(&mut own)
     .observer(&mut commands);
     if let Some(st) = stage.as_mut() {
-        let (t, l) = st.devices();
-        run = run.backend(Role::Teacher, t);
-        if let Some(l) = l {
-            run = run.backend(Role::Learner, l);
-        }
+        run = crate::session::with_devices(run, st.as_mut());
     }
     let outcome = run.run()?;
     commands.finish();

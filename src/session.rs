@@ -156,11 +156,7 @@ pub fn run_observed(
         );
     }
     if let Some(st) = stage.as_mut() {
-        let (t, l) = st.devices();
-        engine_run = engine_run.backend(Role::Teacher, t);
-        if let Some(l) = l {
-            engine_run = engine_run.backend(Role::Learner, l);
-        }
+        engine_run = with_devices(engine_run, st.as_mut());
     }
     let outcome = engine_run.run()?;
     finish_run(Finish {
@@ -180,6 +176,19 @@ pub fn run_observed(
         seed,
         extra_section: None,
     })
+}
+
+/// A run with a stage's devices: the teacher's, and the learner's when it has one.
+pub(crate) fn with_devices<'a>(
+    mut run: Run<'a>,
+    stage: &'a mut dyn engine::plugin::Stage,
+) -> Run<'a> {
+    let (t, l) = stage.devices();
+    run = run.backend(Role::Teacher, t);
+    if let Some(l) = l {
+        run = run.backend(Role::Learner, l);
+    }
+    run
 }
 
 /// A finished run and everything its outputs are written from.
@@ -337,7 +346,7 @@ fn time_unit(cfg: &Config, prepared: &Prepared) -> TimeUnit {
 pub const KEPT_TUNING_REPORTS: usize = 1000;
 
 /// The learner of a config: ε, γ0 and σ0.
-fn learner(cfg: &Config, section: &LearnerSection, gamma0: Vec<f64>) -> Result<Learner> {
+pub(crate) fn learner(cfg: &Config, section: &LearnerSection, gamma0: Vec<f64>) -> Result<Learner> {
     let mut lc = LearnerConfig::new(cfg.epsilon, gamma0);
     // S2 reports are summarised as they pass (the recorder); the log keeps the latest only, so
     // a run of many periods stays in constant memory.
