@@ -64,8 +64,8 @@ pub enum Command {
         /// Config, output folder, periods, quiet.
         #[command(flatten)]
         target: Target,
-        /// The learner's seed (overrides `learner.seed`).
-        #[arg(long)]
+        /// The learner's seed (overrides `learner.seed`), an integer ≥ 0.
+        #[arg(long, allow_hyphen_values = true)]
         seed: Option<u64>,
         /// Print the summary as JSON on stdout.
         #[arg(long)]
@@ -291,6 +291,18 @@ fn sweep_command(args: SweepArgs) -> Result<()> {
     let f = args.run;
     check_epsilon(f.epsilon)?;
     let sizes: Vec<usize> = parse_list("--n", &f.n)?;
+    if let Some((_, &n)) = sizes
+        .iter()
+        .enumerate()
+        .find(|(i, n)| sizes[..*i].contains(n))
+    {
+        return Err(MimicError::Flag {
+            flag: "--n",
+            message: format!(
+                "lists {n} twice: give each size once (--count sets how many teachers of each)"
+            ),
+        });
+    }
     let opts = crate::sweep::SweepOptions {
         sizes: sizes.clone(),
         count: f.count,

@@ -182,3 +182,32 @@ fn an_activity_in_other_units_is_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn flags_and_keys_that_cannot_be_right_are_refused_by_name() {
+    let d = dir();
+    let cfg = d.join("empty-out.toml");
+    std::fs::write(
+        &cfg,
+        "[teacher]\norder = [1, 2, 3]\nalpha = [0.3, 0.4, 0.5]\n[run]\nout = \"\"\n",
+    )
+    .unwrap();
+    let (code, err) = mimic(&["check", cfg.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("run.out: empty"), "{err}");
+    let (code, err) = mimic(&[
+        "sweep",
+        "--n",
+        "3,3",
+        "--count",
+        "1",
+        "--quiet",
+        "--out",
+        d.join("dup.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--n: lists 3 twice"), "{err}");
+    let (code, err) = mimic(&["run", cfg.to_str().unwrap(), "--seed", "-1"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("invalid value '-1' for '--seed"), "{err}");
+}

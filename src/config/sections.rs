@@ -360,6 +360,15 @@ pub(super) fn run(src: &Source<'_>, raw: Option<&RawRun>) -> Result<RunConfig> {
         |v| v > 0.0 && v <= 1e6,
         "0 < rate ≤ 1e6 Hz",
     )?;
+    if let Some(o) = raw.out.as_ref()
+        && o.get_ref().trim().is_empty()
+    {
+        return Ok(src.error(
+            o.span(),
+            "run.out",
+            "empty: give a folder name, or leave run.out out (then out/<config name>/)",
+        )?);
+    }
     Ok(RunConfig {
         periods,
         out: raw.out.as_ref().map(|o| PathBuf::from(o.get_ref())),
