@@ -211,3 +211,37 @@ fn flags_and_keys_that_cannot_be_right_are_refused_by_name() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("invalid value '-1' for '--seed"), "{err}");
 }
+
+#[test]
+fn ctrl_c_stops_a_sweep_inside_its_one_big_teacher() {
+    let d = dir();
+    let out = d.join("big.csv");
+    let _ = std::fs::remove_file(&out);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mimic"))
+        .args([
+            "sweep",
+            "--n",
+            "1000",
+            "--count",
+            "1",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    let _ = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    // Before, the flag was read between teachers only: this teacher ran on for minutes.
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(
+        text.lines().count(),
+        1,
+        "only the header: the cut-short row is dropped"
+    );
+}

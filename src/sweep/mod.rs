@@ -87,6 +87,21 @@ pub fn one_teacher_with(
     opts: &SweepOptions,
     pipeline: bool,
 ) -> Result<SweepRow> {
+    one_teacher_stopping(n, seed, opts, pipeline, engine::watch::StopFlag::default())
+}
+
+/// [`one_teacher_with`] that stops at its next sample once `stop` is raised (the row is then
+/// cut short: the caller discards it).
+///
+/// # Errors
+/// As [`one_teacher`].
+pub fn one_teacher_stopping(
+    n: usize,
+    seed: u64,
+    opts: &SweepOptions,
+    pipeline: bool,
+    stop: engine::watch::StopFlag,
+) -> Result<SweepRow> {
     let drawn = draw_teacher(n, seed, opts)?;
     let (teacher, first) = (drawn.network, drawn.first);
     let x0 = initial_state(n, first, opts.epsilon);
@@ -95,6 +110,7 @@ pub fn one_teacher_with(
         dt: opts.dt,
         integration: opts.integration,
         pipeline,
+        stop,
         ..Default::default()
     };
     // The fast path measures the period on the teacher it then plays back (one integration
@@ -333,7 +349,7 @@ pub fn run_to_file(
     shard: Shard,
     out: &std::path::Path,
     resume: bool,
-    interrupt: &std::sync::atomic::AtomicBool,
+    interrupt: &std::sync::Arc<std::sync::atomic::AtomicBool>,
 ) -> Result<SweepOutcome> {
     use std::io::Write;
     use std::sync::atomic::Ordering;
@@ -397,7 +413,13 @@ pub fn run_to_file(
             if interrupt.load(Ordering::Relaxed) || failed.load(Ordering::Relaxed) {
                 return Ok(None);
             }
-            let row = one_teacher_with(n, seed, opts, pipeline).inspect_err(|_| {
+            // A big teacher is stopped mid-watch by the flag; its cut-short row is dropped.
+            let stop = engine::watch::StopFlag(Some(interrupt.clone()));
+            let row = one_teacher_stopping(n, seed, opts, pipeline, stop);
+            if interrupt.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+            let row = row.inspect_err(|_| {
                 failed.store(true, Ordering::Relaxed);
             })?;
             let line = row_line(job, &row);

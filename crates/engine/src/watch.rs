@@ -34,6 +34,31 @@ pub struct WatchOptions {
     pub pipeline: bool,
     /// Play the teacher's limit cycle back once it has closed a period.
     pub replay: bool,
+    /// Raised (by Ctrl-C) to stop watching at the next sample; the outcome says so.
+    pub stop: StopFlag,
+}
+
+/// A flag that stops a watch at its next sample once raised; two are equal when they are the
+/// same flag.
+///
+/// ```
+/// use engine::watch::StopFlag;
+/// use std::sync::{Arc, atomic::AtomicBool};
+/// let flag = Arc::new(AtomicBool::new(false));
+/// assert_eq!(StopFlag(Some(flag.clone())), StopFlag(Some(flag)));
+/// assert_ne!(StopFlag(Some(Arc::new(AtomicBool::new(false)))), StopFlag::default());
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct StopFlag(pub Option<std::sync::Arc<std::sync::atomic::AtomicBool>>);
+
+impl PartialEq for StopFlag {
+    fn eq(&self, other: &Self) -> bool {
+        match (&self.0, &other.0) {
+            (None, None) => true,
+            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
 }
 
 impl Default for WatchOptions {
@@ -45,6 +70,7 @@ impl Default for WatchOptions {
             integration: wlc::Integration::Full,
             pipeline: false,
             replay: false,
+            stop: StopFlag::default(),
         }
     }
 }
@@ -68,6 +94,8 @@ pub struct WatchOutcome {
     pub found: Vec<Vec<(usize, usize)>>,
     /// γ when the watch ended.
     pub gamma: Vec<f64>,
+    /// Stopped by [`WatchOptions::stop`] before it was done.
+    pub interrupted: bool,
 }
 
 /// The decision margins of S1: the largest residual accepted, the smallest rejected, and the
@@ -187,7 +215,11 @@ pub fn watch_source(
     // An edge last seen outside the tolerance: checked first, so that the test is O(1) per
     // sample until it comes within; only then are the others scanned for the next one.
     let mut witness = 0usize;
-    let outcome = Run::new(source, Clock::steps(opts.dt))
+    let mut run = Run::new(source, Clock::steps(opts.dt));
+    if let Some(flag) = &opts.stop.0 {
+        run = run.interrupt(flag.clone());
+    }
+    let outcome = run
         .learner(learner, Observation::exact())
         .own_network(false)
         // Takes effect only when the teacher runs on its active set.
@@ -226,5 +258,6 @@ pub fn watch_source(
         min_false_residual: margins.min_false,
         gamma: learner.gamma().to_vec(),
         found: margins.found,
+        interrupted: outcome.stop == StopReason::Interrupted,
     })
 }
