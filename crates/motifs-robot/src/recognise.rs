@@ -734,38 +734,20 @@ fn cycle(runs: &[(usize, f64, f64)], classes: &[LookAlike], n: usize) -> Result<
         seen[p].push(r.2 - r.1);
     }
     let mean: Vec<f64> = seen.iter().map(|v| engine::rhythm::median(v)).collect();
-    // Positions → motifs: the k-th position of a class gets its k-th motif; a class with more
-    // motifs than positions splits its longest positions evenly.
-    let mut slots: Vec<(usize, f64, usize)> = Vec::new(); // (position, share of its duration, motif)
-    let mut parts = vec![1usize; period];
+    // Positions → motifs by the rule live streams use too ([`engine::live::cycle::motif_slots`]).
     for (c, class) in classes.iter().enumerate() {
-        let positions: Vec<usize> = (0..period).filter(|&p| pattern[p] == c).collect();
-        if class.2.len() < positions.len() {
+        let positions = pattern.iter().filter(|&&p| p == c).count();
+        if class.2.len() < positions {
             return Err(format!(
-                "its cycle has {} segments of {} but the motif table has only {} such motif(s): add motifs, or check the motif table",
-                positions.len(),
+                "its cycle has {positions} segments of {} but the motif table has only {} such motif(s): add motifs, or check the motif table",
                 class_name(class),
                 class.2.len()
             ));
         }
-        for _ in positions.len()..class.2.len() {
-            let &longest = positions
-                .iter()
-                .max_by(|&&a, &&b| {
-                    (mean[a] / parts[a] as f64).total_cmp(&(mean[b] / parts[b] as f64))
-                })
-                .expect("a class seen has a position");
-            parts[longest] += 1;
-        }
-        let mut motifs = class.2.iter();
-        for &p in &positions {
-            for _ in 0..parts[p] {
-                let m = *motifs.next().expect("as many parts as motifs");
-                slots.push((p, 1.0 / parts[p] as f64, m));
-            }
-        }
     }
-    slots.sort_by_key(|s| s.0);
+    let members: Vec<Vec<usize>> = classes.iter().map(|c| c.2.clone()).collect();
+    let slots = engine::live::cycle::motif_slots(&members, &pattern, &mean)
+        .ok_or_else(|| "its cycle cannot be mapped onto the motif table".to_string())?;
     let mut durations = vec![0.0; n];
     for &(p, share, m) in &slots {
         durations[m] = mean[p] * share;

@@ -284,15 +284,22 @@ impl CycleTracker {
     }
 }
 
-/// A pattern of classes with each position's duration → (order from motif 1, 1-based;
-/// duration per motif): the k-th position of a class is its k-th motif, and a class with
-/// fewer positions than motifs splits its longest positions evenly.
-fn assign(
+/// A cycle of classes with each position's duration into motifs: the k-th position of a class
+/// is its k-th motif (in table order), and a class with fewer positions than motifs splits its
+/// longest positions evenly. Returns `(position, share of its duration, motif)` in cycle order,
+/// or `None` where a class has more positions than motifs. Recordings of paths and live
+/// streams number alike motifs by this one rule.
+///
+/// ```
+/// // Classes {M1, M2} (alike) and {M3}; the cycle straight 6 s, M3 2 s: M1 and M2 share the 6 s.
+/// let slots = engine::live::cycle::motif_slots(&[vec![0, 1], vec![2]], &[0, 1], &[6.0, 2.0]).unwrap();
+/// assert_eq!(slots, vec![(0, 0.5, 0), (0, 0.5, 1), (1, 1.0, 2)]);
+/// ```
+pub fn motif_slots(
     classes: &[Vec<usize>],
     pattern: &[usize],
     mean: &[f64],
-    n: usize,
-) -> Option<(Vec<usize>, Vec<f64>)> {
+) -> Option<Vec<(usize, f64, usize)>> {
     let period = pattern.len();
     let mut parts = vec![1usize; period];
     let mut slots: Vec<(usize, f64, usize)> = Vec::new();
@@ -312,6 +319,17 @@ fn assign(
         }
     }
     slots.sort_by_key(|s| s.0);
+    Some(slots)
+}
+
+/// [`motif_slots`] as (order from motif 1, 1-based; duration per motif).
+fn assign(
+    classes: &[Vec<usize>],
+    pattern: &[usize],
+    mean: &[f64],
+    n: usize,
+) -> Option<(Vec<usize>, Vec<f64>)> {
+    let slots = motif_slots(classes, pattern, mean)?;
     let mut durations_s = vec![0.0; n];
     for &(q, share, m) in &slots {
         durations_s[m] = mean[q] * share;
