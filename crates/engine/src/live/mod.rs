@@ -304,6 +304,8 @@ pub struct LiveTeacher {
     gap: Option<(f64, f64)>,
     in_wall_gap: Option<f64>,
     frames: Option<[(f64, Vec<f64>); 2]>,
+    // The cycle the sensor has seen, copied when it changes.
+    seen: Option<SeenCycle>,
     remaker: Remaker,
     shadow: Option<Shadow>,
     interrupt: Option<Arc<AtomicBool>>,
@@ -314,7 +316,6 @@ struct Shadow {
     network: OwnNetwork,
     sigma: Vec<usize>,
     alpha: Vec<f64>,
-    durations_s: Vec<f64>,
 }
 
 impl std::fmt::Debug for LiveTeacher {
@@ -380,6 +381,7 @@ impl LiveTeacher {
             in_wall_gap: None,
             frames: None,
             remaker: Remaker::spawn(setup.remake),
+            seen: None,
             shadow: None,
             interrupt: setup.interrupt,
             report: report.clone(),
@@ -632,24 +634,27 @@ impl LiveTeacher {
                 None => self.frames = Some([(t, frame.to_vec()), (t, frame.to_vec())]),
             }
         }
-        let cycle = self.sensor.cycle().cloned();
+        let changed = self.sensor.cycle() != self.seen.as_ref();
+        if changed {
+            self.seen = self.sensor.cycle().cloned();
+        }
         {
             let mut r = self.report();
             r.observations += 1;
             r.last_t_s = t;
             r.pending_arrival = Some(arrived);
-            if cycle.is_some() {
-                r.cycle.clone_from(&cycle);
+            if changed {
+                r.cycle.clone_from(&self.seen);
             }
         }
-        self.maybe_remake(cycle, t);
+        self.maybe_remake(t);
     }
 
     /// Re-make the teacher when the cycle seen has a new order or durations that moved. The
     /// calibration runs on the re-maker's thread, off the sample path; its result takes effect
     /// at the first observation [`REMAKE_DELAY_S`] of stream after the request (waiting for it
     /// only if it is not ready by then), so a replay gives the same run however fast it goes.
-    fn maybe_remake(&mut self, cycle: Option<SeenCycle>, t_s: f64) {
+    fn maybe_remake(&mut self, t_s: f64) {
         if let Some((asked, due)) = &self.remaker.pending
             && t_s >= *due
         {
@@ -660,18 +665,18 @@ impl LiveTeacher {
                 Err(_) => self.report().remake_error = Some("the re-maker stopped".into()),
             }
         }
-        let Some(cycle) = cycle else {
+        let Some(cycle) = &self.seen else {
             return;
         };
         if cycle.order.len() != self.n
             || self.remaker.pending.is_some()
-            || self.remaker.failed.as_ref() == Some(&cycle)
+            || self.remaker.failed.as_ref() == Some(cycle)
         {
             return;
         }
-        if let Some(s) = &self.shadow
-            && order_of(&s.sigma) == cycle.order
-            && !s
+        if let Some(made) = &self.remaker.made
+            && made.order == cycle.order
+            && !made
                 .durations_s
                 .iter()
                 .zip(&cycle.durations_s)
@@ -679,6 +684,7 @@ impl LiveTeacher {
         {
             return;
         }
+        let cycle = cycle.clone();
         if self.remaker.requests.send(cycle.clone()).is_ok() {
             self.remaker.pending = Some((cycle, t_s + REMAKE_DELAY_S));
         }
@@ -693,47 +699,34 @@ impl LiveTeacher {
                 return;
             }
         };
-        {
-            let mut r = self.report();
-            r.target_alpha = Some(alpha.clone());
-            r.remade_cycle = Some(cycle.clone());
-        }
-        match &mut self.shadow {
-            Some(s) => {
-                s.sigma = sigma;
-                s.alpha = alpha;
-                s.durations_s.clone_from(&cycle.durations_s);
-            }
-            None => {
-                // An estimate the learner watches itself never reads this network; it keeps
-                // the durations the α was made for.
-                let t = t_s / self.scale;
-                let Ok(network) = OwnNetwork::started(&sigma, &alpha, self.epsilon, t) else {
-                    return;
-                };
-                self.shadow = Some(Shadow {
-                    network,
-                    sigma,
-                    alpha,
-                    durations_s: cycle.durations_s.clone(),
-                });
+        // An estimate the learner watches itself needs no re-made network: its α is the
+        // learner's target only.
+        if self.sensor.listening() == Listening::Segmentation {
+            match &mut self.shadow {
+                Some(s) => {
+                    s.sigma = sigma;
+                    s.alpha.clone_from(&alpha);
+                }
+                None => {
+                    let t = t_s / self.scale;
+                    let Ok(network) = OwnNetwork::started(&sigma, &alpha, self.epsilon, t) else {
+                        return;
+                    };
+                    self.shadow = Some(Shadow {
+                        network,
+                        sigma,
+                        alpha: alpha.clone(),
+                    });
+                }
             }
         }
+        self.remaker.made = Some(cycle.clone());
         let mut r = self.report();
+        r.target_alpha = Some(alpha);
+        r.remade_cycle = Some(cycle.clone());
         r.remakes += 1;
         r.remake_error = None;
     }
-}
-
-/// The cycle of successors `sigma` from motif 1, 1-based.
-fn order_of(sigma: &[usize]) -> Vec<usize> {
-    let mut order = vec![1usize];
-    let mut j = sigma[0];
-    while j != 0 && order.len() <= sigma.len() {
-        order.push(j + 1);
-        j = sigma[j];
-    }
-    order
 }
 
 /// Stream time between asking for a re-made teacher and its taking effect, s.
@@ -744,6 +737,8 @@ struct Remaker {
     requests: SyncSender<SeenCycle>,
     results: Receiver<Remade>,
     pending: Option<(SeenCycle, f64)>,
+    // The cycle the teacher in force was made from, and the last one that could not be made.
+    made: Option<SeenCycle>,
     failed: Option<SeenCycle>,
 }
 
@@ -762,6 +757,7 @@ impl Remaker {
             requests,
             results,
             pending: None,
+            made: None,
             failed: None,
         }
     }
