@@ -43,7 +43,13 @@ fn header(path: &Path, line: &str) -> Result<usize, String> {
     let ok = cells.first() == Some(&"t")
         && n >= 3
         && cells[1..].iter().zip(expected).all(|(c, e)| *c == e);
-    if ok {
+    if ok && n > crate::config::MAX_MOTIFS {
+        Err(format!(
+            "{}:1: has {n} activity columns, past the limit of {} motifs",
+            path.display(),
+            crate::config::MAX_MOTIFS
+        ))
+    } else if ok {
         Ok(n)
     } else {
         Err(format!(

@@ -277,8 +277,18 @@ fn parse_integration(value: &str) -> std::result::Result<wlc::Integration, Strin
 fn sweep_command(args: SweepArgs) -> Result<()> {
     if let Some(SweepAction::Merge { parts, out }) = args.action {
         let parts: Vec<&std::path::Path> = parts.iter().map(PathBuf::as_path).collect();
-        let text = crate::sweep::merge(&parts)?;
         refuse_non_file(&out)?;
+        let _lock = crate::lock::OutputLock::take(&out, "--out")?;
+        if let Some(p) = parts.iter().find(|p| same_path(p, &out)) {
+            return Err(MimicError::Flag {
+                flag: "--out",
+                message: format!(
+                    "{} is also a part being merged: merging into it would replace a part; give another --out",
+                    p.display()
+                ),
+            });
+        }
+        let text = crate::sweep::merge(&parts)?;
         let rows = text.lines().count() - 1;
         crate::sweep::replace_file(&out, &text)?;
         crate::outln!(
@@ -320,10 +330,8 @@ fn sweep_command(args: SweepArgs) -> Result<()> {
         }
     };
     refuse_non_file(&f.out)?;
-    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = interrupt.clone();
-    // Already set when a run was started in this process: then Ctrl-C keeps its old meaning.
-    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+    // Ctrl-C and SIGTERM stop the command at its next step; what ran is written.
+    let interrupt = crate::interrupt::install();
     let outcome = crate::sweep::run_to_file(&opts, shard, &f.out, f.resume, &interrupt)?;
     if outcome.interrupted {
         return Err(MimicError::SweepInterrupted {
@@ -370,7 +378,7 @@ fn refuse_non_file(out: &std::path::Path) -> Result<()> {
     // Only a sweep CSV mimic wrote (its header) is replaced: never a user's other file.
     if std::fs::metadata(out).is_ok_and(|m| m.len() > 0) {
         let first = engine::input::first_line(out).unwrap_or_default();
-        if first.trim_end() != crate::sweep::HEADER {
+        if ![crate::sweep::HEADER, crate::sweep::LEGACY_HEADER].contains(&first.trim_end()) {
             return Err(MimicError::Flag {
                 flag: "--out",
                 message: format!(
@@ -383,6 +391,14 @@ fn refuse_non_file(out: &std::path::Path) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Two names of one file (a file that does not exist yet is only itself).
+fn same_path(a: &std::path::Path, b: &std::path::Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
 }
 
 #[cfg(feature = "playback")]
@@ -429,6 +445,8 @@ pub fn main() -> std::process::ExitCode {
 /// ```
 pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
     let cli = Cli::parse();
+    // Ctrl-C and SIGTERM stop every command at its next step (planning included).
+    crate::interrupt::install();
     let result = match cli.command {
         Command::Run { target, seed, json } => crate::command::run_command_with(
             &target.config,

@@ -81,10 +81,9 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
         cfg.run.periods = p;
     }
     let folder = output_folder(&cfg, out);
-    let interrupt = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = interrupt.clone();
-    // Ctrl-C and SIGTERM stop the run at its next sample; what ran is written.
-    let _ = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed));
+    crate::staging::check_target(&folder, &cfg.inputs())?;
+    // Ctrl-C and SIGTERM stop the command at its next step; what ran is written.
+    let interrupt = crate::interrupt::install();
     let options = RunOptions {
         progress: !quiet && !json,
         teacher_only: flags.teacher_only,

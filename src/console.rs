@@ -47,3 +47,84 @@ macro_rules! outln {
         $crate::console::out(&(format!($($arg)*) + "\n"))
     };
 }
+
+/// How a line went to standard output ([`LineOut::write`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sent {
+    /// Written.
+    Written,
+    /// Not written: the reader was not ready and the caller does not wait, or the stop flag
+    /// was raised while waiting.
+    Skipped,
+    /// The reader has gone (or the output failed): nothing more is written.
+    Closed,
+}
+
+/// Lines for a reading program (`mimic drive`, `mimic live`): each written whole when the
+/// reader has room for it, so that a reader that stalls never blocks the writer past its stop
+/// flag (a blocked `write` is restarted after Ctrl-C and would never return).
+#[derive(Debug, Default)]
+pub struct LineOut {
+    closed: bool,
+    /// The failure that closed it, unless the reader just went away (a broken pipe).
+    pub failed: Option<std::io::Error>,
+    /// Lines skipped because the reader had no room for them.
+    pub skipped: u64,
+}
+
+impl LineOut {
+    /// Write `line` (at most 4096 bytes, so that it goes in one piece). With `wait`, wait for
+    /// room until the flag is raised; without, skip the line when there is no room now.
+    ///
+    /// ```
+    /// let mut out = mimic::console::LineOut::default();
+    /// assert_ne!(out.write("{\"t\": 0}\n", None), mimic::console::Sent::Closed);
+    /// ```
+    pub fn write(&mut self, line: &str, wait: Option<&std::sync::atomic::AtomicBool>) -> Sent {
+        if self.closed {
+            return Sent::Closed;
+        }
+        loop {
+            if room(if wait.is_some() { 100 } else { 0 }) {
+                break;
+            }
+            match wait {
+                Some(stop) if !stop.load(std::sync::atomic::Ordering::Relaxed) => {}
+                _ => {
+                    self.skipped += 1;
+                    return Sent::Skipped;
+                }
+            }
+        }
+        let mut out = std::io::stdout().lock();
+        match out.write_all(line.as_bytes()).and_then(|()| out.flush()) {
+            Ok(()) => Sent::Written,
+            Err(e) => {
+                self.closed = true;
+                if e.kind() != std::io::ErrorKind::BrokenPipe {
+                    self.failed = Some(e);
+                }
+                Sent::Closed
+            }
+        }
+    }
+}
+
+/// Whether standard output takes a short line now (waiting up to `ms`): `poll` reports a pipe
+/// writable when it has room for 4096 bytes, which a write of that much fills without blocking;
+/// a reader that has gone reports ready too, and the write says so (a broken pipe).
+#[cfg(unix)]
+fn room(ms: i32) -> bool {
+    let mut fd = libc::pollfd {
+        fd: libc::STDOUT_FILENO,
+        events: libc::POLLOUT,
+        revents: 0,
+    };
+    // SAFETY: one valid pollfd for the duration of the call.
+    unsafe { libc::poll(&raw mut fd, 1, ms) > 0 }
+}
+
+#[cfg(not(unix))]
+fn room(_: i32) -> bool {
+    true
+}

@@ -8,11 +8,11 @@
 //! it quietly with exit status 0.
 
 use crate::config::{Config, TeacherConfig, TeacherInput, TeacherRhythm};
+use crate::console::{LineOut, Sent};
 use crate::error::{MimicError, Result};
 use crate::registry::Registry;
 use engine::plugin::LiveDevice;
 use engine::{Clock, Observer, Run, Sample, TeacherSource};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -72,16 +72,14 @@ pub fn drive_command(opts: &DriveOptions, registry: &Registry) -> Result<()> {
             });
         }
     };
+    // Ctrl-C and SIGTERM stop the command at its next step; what ran is written.
+    let stop = crate::interrupt::install();
     // What `mimic run` would refuse (a time scale of 5e-324 s, a period no sample resolves),
     // `drive` refuses too, before it spins on it.
     let crate::plan::Plan {
         prepared: _,
         teacher,
     } = crate::plan::plan(&cfg, true)?;
-    let stop = Arc::new(AtomicBool::new(false));
-    let flag = stop.clone();
-    // A second handler cannot be installed in one process; the first one serves.
-    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed));
     let camera = if opts.poses {
         match device.camera() {
             Some(c) => Some(c),
@@ -101,11 +99,9 @@ pub fn drive_command(opts: &DriveOptions, registry: &Registry) -> Result<()> {
     let mut live = Live {
         device,
         camera,
-        out: std::io::stdout().lock(),
+        out: LineOut::default(),
         start: Instant::now(),
         stop: stop.clone(),
-        closed: false,
-        failed: None,
         t: 0.0,
     };
     Run::new(
@@ -117,7 +113,7 @@ pub fn drive_command(opts: &DriveOptions, registry: &Registry) -> Result<()> {
     .samples(ticks - 1)
     .run()?;
     live.finish();
-    match live.failed.take() {
+    match live.out.failed.take() {
         Some(source) => Err(MimicError::Write {
             path: "standard output".into(),
             source,
@@ -138,7 +134,18 @@ fn no_live(cfg: &Config) -> MimicError {
 
 /// The config a run's learner learned: the run's own config (echoed in its `summary.json`)
 /// with the learned order, the learned γ as α and the run's time scale.
-fn learned_config(dir: &Path, registry: &Registry) -> Result<Config> {
+///
+/// ```
+/// let dir = std::env::temp_dir().join("mimic-doc-learned");
+/// std::fs::create_dir_all(&dir).unwrap();
+/// std::fs::write(dir.join("summary.json"), "{}").unwrap();
+/// let err = mimic::drive::learned_config(&dir, &mimic::Registry::default()).unwrap_err();
+/// assert!(err.to_string().contains("no config.text"), "{err}");
+/// ```
+///
+/// # Errors
+/// A `summary.json` that cannot be read or is not a learner's run.
+pub fn learned_config(dir: &Path, registry: &Registry) -> Result<Config> {
     let file = dir.join("summary.json");
     let bad = |message: String| MimicError::Flag {
         flag: "--learned",
@@ -156,10 +163,16 @@ fn learned_config(dir: &Path, registry: &Registry) -> Result<Config> {
         .ok_or_else(|| bad("no config.text".into()))?;
     let path = PathBuf::from(s["config"]["path"].as_str().unwrap_or("learned.toml"));
     let mut cfg = Config::parse_with(&path, source, registry)?;
-    let order: Vec<i64> = field(&s["learner"]["order"], "learner.order")?
+    let numbers = field(&s["learner"]["order"], "learner.order")?;
+    if let Some(bad_number) = numbers
         .iter()
-        .map(|&v| v as i64)
-        .collect();
+        .find(|v| !(v.fract() == 0.0 && **v >= 1.0 && **v <= 1e9))
+    {
+        return Err(bad(format!(
+            "learner.order holds {bad_number}: not a motif number (a whole number 1..=n)"
+        )));
+    }
+    let order: Vec<i64> = numbers.iter().map(|&v| v as i64).collect();
     let gamma = field(&s["learner"]["gamma"], "learner.gamma")?;
     let pathway = wlc::Pathway::from_order(&order)
         .and_then(wlc::Pathway::require_hamiltonian)
@@ -179,33 +192,34 @@ fn learned_config(dir: &Path, registry: &Registry) -> Result<Config> {
 }
 
 /// Writes each tick's line at its wall-clock time.
-struct Live<'a> {
+struct Live {
     device: Box<dyn LiveDevice>,
     camera: Option<Box<dyn engine::plugin::LiveCamera>>,
-    out: std::io::StdoutLock<'a>,
+    out: LineOut,
     start: Instant,
     stop: Arc<AtomicBool>,
-    closed: bool,
-    failed: Option<std::io::Error>,
     t: f64,
 }
 
-impl Live<'_> {
+impl Live {
     /// The stopping line, unless the reader has gone.
     fn finish(&mut self) {
-        if !self.closed && self.camera.is_none() {
+        if self.camera.is_none() {
             let line = format!("{{\"t\": {}, {}}}\n", self.t, self.device.stop());
-            let _ = self.out.write_all(line.as_bytes());
-            let _ = self.out.flush();
+            // A reader that stalls gets a second to take the stopping line.
+            let give_up = Arc::new(AtomicBool::new(false));
+            let flag = give_up.clone();
+            std::thread::spawn(move || {
+                std::thread::sleep(Duration::from_secs(1));
+                flag.store(true, Ordering::Relaxed);
+            });
+            self.out.write(&line, Some(&give_up));
         }
     }
 }
 
-impl Observer for Live<'_> {
+impl Observer for Live {
     fn sample(&mut self, s: &Sample<'_>) {
-        if self.closed {
-            return;
-        }
         let line = match &mut self.camera {
             Some(c) => match c.see(s.x, s.t_s) {
                 Some(fields) => format!("{{\"t\": {}, {fields}}}\n", s.t_s),
@@ -219,16 +233,9 @@ impl Observer for Live<'_> {
             std::thread::sleep(wait);
         }
         self.t = s.t_s;
-        if let Err(e) = self
-            .out
-            .write_all(line.as_bytes())
-            .and_then(|()| self.out.flush())
-        {
-            self.closed = true;
-            // A reader that went away is the normal end; any other failure is an error.
-            if e.kind() != std::io::ErrorKind::BrokenPipe {
-                self.failed = Some(e);
-            }
+        // A reader that went away is the normal end (a failure is kept in `out.failed`); one
+        // that stalls holds the drive back, but Ctrl-C still stops it.
+        if self.out.write(&line, Some(&self.stop)) == Sent::Closed {
             self.stop.store(true, Ordering::Relaxed);
         }
     }

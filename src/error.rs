@@ -27,10 +27,12 @@ pub enum MimicError {
     },
     /// A config whose values are each in range but cannot work together (e.g. a duration the
     /// network cannot make at the configured time scale), found when the run starts.
-    #[error("{}: {key}: {message}", file.display())]
+    #[error("{}{}: {key}: {message}", file.display(), at.map_or(String::new(), |(l, c)| format!(":{l}:{c}")))]
     Infeasible {
         /// The config file.
         file: PathBuf,
+        /// Line and column of the key's value, when the config writes it.
+        at: Option<(usize, usize)>,
         /// The key to change.
         key: &'static str,
         /// What is wrong.
@@ -87,6 +89,12 @@ pub enum MimicError {
         at_s: f64,
         /// Where the outputs are.
         out: PathBuf,
+    },
+    /// Stopped (Ctrl-C, SIGTERM) while preparing a run, before any output was written.
+    #[error("interrupted (Ctrl-C or SIGTERM) while {step}: nothing was written")]
+    InterruptedBefore {
+        /// What it was doing.
+        step: &'static str,
     },
     /// A sweep was stopped (Ctrl-C, SIGTERM); its finished rows are in its CSV.
     #[error("interrupted with {done} of {total} teachers finished; their rows are in {}: run the same command with --resume to finish", out.display())]
@@ -153,7 +161,10 @@ impl MimicError {
     /// was interrupted (as a shell reports SIGINT).
     pub fn exit_code(&self) -> u8 {
         match self {
-            MimicError::Interrupted { .. } | MimicError::SweepInterrupted { .. } => 130,
+            MimicError::Interrupted { .. }
+            | MimicError::InterruptedBefore { .. }
+            | MimicError::SweepInterrupted { .. }
+            | MimicError::Network(wlc::WlcError::Interrupted { .. }) => 130,
             MimicError::Config { .. }
             | MimicError::Syntax { .. }
             | MimicError::Read { .. }

@@ -31,8 +31,10 @@ pub mod console;
 pub mod drive;
 pub mod error;
 pub mod figures;
+pub mod interrupt;
 pub mod learned;
 pub mod live;
+pub mod lock;
 pub mod metrics;
 #[cfg(feature = "microphone")]
 pub mod microphone;

@@ -10,6 +10,7 @@
 //! arrival to the command that followed it.
 
 use crate::config::{Config, LiveInput, TeacherConfig, TeacherInput, TeacherRhythm};
+use crate::console::{LineOut, Sent};
 use crate::error::{MimicError, Result};
 use crate::recorder::{Recorder, Series, SeriesCsv};
 use crate::registry::Registry;
@@ -22,10 +23,7 @@ use engine::live::{
 };
 use engine::plugin::{LiveDevice, StageSetup};
 use engine::{Clock, Observation, Observer, OutputDir, Run, Sample, TeacherSource};
-use std::io::Write;
 use std::path::Path;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Options of `mimic live`.
 #[derive(Debug, Clone, Copy)]
@@ -130,9 +128,8 @@ pub fn live_from(
             });
         }
     };
-    let interrupt = Arc::new(AtomicBool::new(false));
-    let raised = interrupt.clone();
-    let _ = ctrlc::set_handler(move || raised.store(true, Ordering::Relaxed));
+    // Ctrl-C and SIGTERM stop the command at its next step; what ran is written.
+    let interrupt = crate::interrupt::install();
     let (epsilon, remake_cfg) = (cfg.epsilon, cfg.clone());
     let (teacher, report) = LiveTeacher::start(LiveSetup {
         input,
@@ -156,7 +153,7 @@ pub fn live_from(
     let rate = section.sample_rate_hz;
     let thin = ((rate / cfg.run.sample_rate_hz).round() as usize).max(1);
     let folder = output_folder(&cfg, opts.out);
-    let (staging, root) = Staging::begin(&folder)?;
+    let (staging, root) = Staging::begin_reading(&folder, &cfg.inputs())?;
     let dir = OutputDir::create(&root)?;
     let mut targets = Targets {
         recorder: Recorder::new(thin, gamma0.clone(), vec![0.5; n], scale),
@@ -237,7 +234,8 @@ pub fn live_from(
         teacher: seen_teacher,
         heard: None,
     };
-    let live_json = live_section(spec, opts.clock, listening, &report, outcome.stop.name());
+    let mut live_json = live_section(spec, opts.clock, listening, &report, outcome.stop.name());
+    live_json["commands_skipped"] = commands.out.skipped.into();
     let Targets {
         recorder,
         gamma: gamma_csv,
@@ -261,20 +259,20 @@ pub fn live_from(
         extra_section: Some(("live", live_json)),
     })?;
     let s = &result.summary;
-    if !opts.quiet {
-        if let (Some(l), Some(r)) = (&s.learner, &s.rewiring) {
-            crate::console::warn(&format!(
-                "mimic live: {} after {:.1} s of stream ({} observations): teacher seen {}; learner {} ({} iterations, phase {}); wrote {}/",
-                s.stopped,
-                report.last_t_s,
-                report.observations,
-                crate::summary::order_text(&cycle.order),
-                crate::summary::order_text(&l.order),
-                r.iterations.map_or_else(|| "—".into(), |k| k.to_string()),
-                l.phase,
-                result.out.display()
-            ));
-        }
+    if !opts.quiet
+        && let (Some(l), Some(r)) = (&s.learner, &s.rewiring)
+    {
+        crate::console::warn(&format!(
+            "mimic live: {} after {:.1} s of stream ({} observations): teacher seen {}; learner {} ({} iterations, phase {}); wrote {}/",
+            s.stopped,
+            report.last_t_s,
+            report.observations,
+            crate::summary::order_text(&cycle.order),
+            crate::summary::order_text(&l.order),
+            r.iterations.map_or_else(|| "—".into(), |k| k.to_string()),
+            l.phase,
+            result.out.display()
+        ));
     }
     if s.stopped == "interrupted" {
         return Err(MimicError::Interrupted {
@@ -319,6 +317,7 @@ fn sensor_of(cfg: &Config, spec: &LiveInput) -> Result<Box<dyn LiveSensor>> {
 
 /// The teacher re-made from a cycle seen: its order, durations calibrated at the learner's
 /// time scale.
+/// The teacher re-made from `cycle` (never stopped by Ctrl-C: the last one is made after it).
 fn remade(cfg: &Config, cycle: &SeenCycle, scale: f64) -> std::result::Result<Teacher, String> {
     let order: Vec<i64> = cycle.order.iter().map(|&m| m as i64).collect();
     let pathway = wlc::Pathway::from_order(&order).map_err(|e| e.to_string())?;
@@ -330,7 +329,8 @@ fn remade(cfg: &Config, cycle: &SeenCycle, scale: f64) -> std::result::Result<Te
         rhythm: TeacherRhythm::Durations(cycle.durations_s.clone()),
     };
     given.teacher = TeacherInput::Given(teacher.clone());
-    Teacher::from_config(&given, &teacher).map_err(|e| e.to_string())
+    Teacher::from_config_stopping(&given, &teacher, wlc::StopFlag::default())
+        .map_err(|e| e.to_string())
 }
 
 /// The `live` section of `summary.json`.
@@ -377,8 +377,7 @@ fn live_section(
 struct Commands {
     device: Option<Box<dyn LiveDevice>>,
     every: usize,
-    out: std::io::Stdout,
-    closed: bool,
+    out: LineOut,
     report: SharedReport,
     last_t: f64,
 }
@@ -389,26 +388,21 @@ impl Commands {
         Self {
             every: ((rate / tick).round() as usize).max(1),
             device,
-            out: std::io::stdout(),
-            closed: false,
+            out: LineOut::default(),
             report,
             last_t: 0.0,
         }
     }
 
+    /// A reader that has gone or stalls never holds the learner back: the learner learns on,
+    /// lines the reader has no room for are skipped (and counted), a failure is said once.
     fn write(&mut self, line: &str) {
-        if self.closed {
-            return;
-        }
-        let mut out = self.out.lock();
-        if let Err(e) = out.write_all(line.as_bytes()).and_then(|()| out.flush()) {
-            // The reader has gone: the learner learns on, silently; another failure is said.
-            self.closed = true;
-            if e.kind() != std::io::ErrorKind::BrokenPipe {
-                crate::console::warn(&format!(
-                    "mimic live: cannot write the commands to standard output ({e}); the learner learns on"
-                ));
-            }
+        if self.out.write(line, None) == Sent::Closed
+            && let Some(e) = self.out.failed.take()
+        {
+            crate::console::warn(&format!(
+                "mimic live: cannot write the commands to standard output ({e}); the learner learns on"
+            ));
         }
     }
 
@@ -422,7 +416,7 @@ impl Commands {
 
 impl Observer for Commands {
     fn sample(&mut self, s: &Sample<'_>) {
-        if s.index % self.every != 0 {
+        if !s.index.is_multiple_of(self.every) {
             return;
         }
         let Some(y) = s.y else {

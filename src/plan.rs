@@ -27,17 +27,13 @@ pub struct Plan {
 /// `allow_large`).
 pub fn plan(cfg: &Config, allow_large: bool) -> Result<Plan> {
     let prepared = if cfg.learner.as_ref().is_some_and(|l| l.behaviour) {
-        seen(cfg)?
+        seen(cfg, allow_large)?
     } else {
         cfg.prepare()?
     };
     let teacher = Teacher::from_config(cfg, &prepared.teacher)?;
     let period_s = teacher.period_s();
-    let infeasible = |key: &'static str, message: String| MimicError::Infeasible {
-        file: cfg.path.clone(),
-        key,
-        message,
-    };
+    let infeasible = |key: &'static str, message: String| cfg.infeasible(key, message);
     if !(period_s.is_finite() && period_s > 0.0) {
         return Err(infeasible(
             "network.time_scale_s",
@@ -80,6 +76,21 @@ pub fn plan(cfg: &Config, allow_large: bool) -> Result<Plan> {
         .map_or(cfg.run.sample_rate_hz, |l| l.sample_rate_hz);
     let samples = seconds * rate;
     let rows = seconds * cfg.run.sample_rate_hz;
+    // A period too long for any number of periods is the rhythm's fault, not run.periods'.
+    let per_period = period_s * rate;
+    if !allow_large && 2.0 * per_period > MAX_SAMPLES {
+        let key = match cfg.rhythm_key() {
+            "teacher.alpha" if cfg.time_scale_s.is_some() => "network.time_scale_s",
+            key => key,
+        };
+        return Err(infeasible(
+            key,
+            format!(
+                "the teacher's period is {period_s:.4e} s: the two periods the learner needs at least are {:.2e} samples at {rate} Hz, past the limit of {MAX_SAMPLES:e}: shorter durations (or a smaller network.time_scale_s), a lower learner.sample_rate_hz, or --allow-large",
+                2.0 * per_period
+            ),
+        ));
+    }
     if !allow_large && samples > MAX_SAMPLES {
         return Err(infeasible(
             "run.periods",
@@ -106,48 +117,106 @@ pub fn plan(cfg: &Config, allow_large: bool) -> Result<Plan> {
 /// `observe = "behaviour"`: the simulated teacher rendered alone for the run's periods, what an
 /// observer sees of it (the backend's [`engine::plugin::Backend::seen_behaviour`] file)
 /// recognised back into an order and durations, and a teacher calibrated to those.
-fn seen(cfg: &Config) -> Result<Prepared> {
+fn seen(cfg: &Config, allow_large: bool) -> Result<Prepared> {
     let backend = cfg.backend.as_ref().map(|b| &b.backend);
     let file = backend.and_then(|b| b.seen_behaviour());
     let (Some(backend), Some(file)) = (backend, file) else {
-        return Err(MimicError::Infeasible {
-            file: cfg.path.clone(),
-            key: "learner.observe",
-            message: "the backend shows no behaviour to watch".into(),
-        });
+        return Err(cfg.infeasible(
+            "learner.observe",
+            "the backend shows no behaviour to watch".into(),
+        ));
     };
+    let tmp = std::env::temp_dir();
+    clear_stale_renders(&tmp);
     let stamp = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_nanos());
-    let dir = std::env::temp_dir().join(format!("mimic-seen-{}-{stamp}", std::process::id()));
+    let base = format!("{SEEN_PREFIX}{}-{stamp}", std::process::id());
+    let dir = tmp.join(&base);
+    // Held until the render is read and removed: no other mimic clears it meanwhile.
+    let _hold = crate::lock::OutputLock::take(&tmp.join(format!("{base}.hold")), "--out")?;
     let mut alone = cfg.clone();
     alone.learner = None;
+    // Sized like any run before a sample is rendered (unless --allow-large), and stopped by
+    // Ctrl-C like one.
     let rendered = crate::session::run_observed(
         &alone,
         &dir,
         &crate::session::RunOptions {
             teacher_only: true,
-            allow_large: true,
+            allow_large,
+            interrupt: crate::interrupt::installed().0,
             ..Default::default()
         },
         &mut [],
     );
+    if let Ok(r) = &rendered
+        && r.summary.stopped == "interrupted"
+    {
+        let _ = std::fs::remove_dir_all(&dir);
+        return Err(MimicError::InterruptedBefore {
+            step: "rendering the teacher's behaviour for the learner to watch (learner.observe = \"behaviour\")",
+        });
+    }
     let heard = rendered.and_then(|_| {
         backend
             .read_recording(&dir.join(file))
             .unwrap_or_else(|| Err("the backend cannot read what it shows".into()))
-            .map_err(|message| MimicError::Infeasible {
-                file: cfg.path.clone(),
-                key: "learner.observe",
-                message: format!("watching the teacher's behaviour: {message}"),
+            .map_err(|message| {
+                cfg.infeasible(
+                    "learner.observe",
+                    format!("watching the teacher's behaviour: {message}"),
+                )
             })
     });
     let _ = std::fs::remove_dir_all(&dir);
     let mut heard = heard?;
     heard.file = std::path::PathBuf::from(format!("{file} (the simulated teacher, as seen)"));
-    Prepared::of_heard(heard).map_err(|message| MimicError::Infeasible {
-        file: cfg.path.clone(),
-        key: "learner.observe",
-        message,
-    })
+    Prepared::of_heard(heard).map_err(|message| cfg.infeasible("learner.observe", message))
+}
+
+/// The name of a pre-render's folder in the temp directory: `mimic-seen-{pid}-{nanos}`.
+const SEEN_PREFIX: &str = "mimic-seen-";
+
+/// Remove what killed pre-renders left in `tmp` (their folder, staging folder and locks):
+/// those whose hold lock no process has.
+fn clear_stale_renders(tmp: &std::path::Path) {
+    let Ok(entries) = std::fs::read_dir(tmp) else {
+        return;
+    };
+    let mut bases = std::collections::BTreeSet::new();
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = name.trim_start_matches('.').strip_prefix(SEEN_PREFIX) else {
+            continue;
+        };
+        let id: String = rest
+            .chars()
+            .take_while(|c| c.is_ascii_digit() || *c == '-')
+            .collect();
+        let id = id.trim_end_matches('-');
+        if id.split('-').count() == 2 {
+            bases.insert(format!("{SEEN_PREFIX}{id}"));
+        }
+    }
+    for base in bases {
+        let Ok(hold) = crate::lock::OutputLock::take(&tmp.join(format!("{base}.hold")), "--out")
+        else {
+            continue;
+        };
+        let _ = std::fs::remove_dir_all(tmp.join(&base));
+        if let Ok(entries) = std::fs::read_dir(tmp) {
+            let staging = format!(".{base}.staging-");
+            for e in entries.flatten() {
+                let name = e.file_name().to_string_lossy().into_owned();
+                if name.starts_with(&staging)
+                    && e.path().join(crate::staging::STAGING_MARKER).is_file()
+                {
+                    let _ = std::fs::remove_dir_all(e.path());
+                }
+            }
+        }
+        let _ = std::fs::remove_file(tmp.join(format!(".{base}.lock")));
+        drop(hold);
+    }
 }

@@ -126,7 +126,7 @@ impl Observer for Recorder {
         if let Some(y) = s.y {
             self.learner.extend_range(y);
         }
-        if s.index % self.thin != 0 {
+        if !s.index.is_multiple_of(self.thin) {
             return;
         }
         if let Some(l) = s.learner {
@@ -146,10 +146,10 @@ impl Observer for Recorder {
         }
         let k = self.kept;
         self.kept += 1;
-        if k % self.stride == 0 {
+        if k.is_multiple_of(self.stride) {
             if self.teacher.trace.t.len() >= MAX_POINTS {
                 self.halve();
-                if k % self.stride != 0 {
+                if !k.is_multiple_of(self.stride) {
                     return;
                 }
             }
@@ -301,7 +301,7 @@ impl SeriesCsv {
 
 impl Observer for SeriesCsv {
     fn sample(&mut self, s: &Sample<'_>) {
-        if s.index % self.thin != 0 {
+        if !s.index.is_multiple_of(self.thin) {
             return;
         }
         self.row.clear();

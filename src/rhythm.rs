@@ -2,9 +2,7 @@
 //! as JSON with the flags checked as their config keys are.
 
 use crate::error::{MimicError, Result};
-use wlc::{
-    CalibrateOptions, Couplings, MeasureOptions, Network, Pathway, calibrate, measure_durations,
-};
+use wlc::{Couplings, Network, Pathway, calibrate, measure_durations};
 
 pub(crate) fn parse_list<T: std::str::FromStr>(flag: &'static str, text: &str) -> Result<Vec<T>> {
     text.split(',')
@@ -41,6 +39,21 @@ pub(crate) fn check_epsilon(epsilon: f64) -> Result<()> {
             ),
         })
     }
+}
+
+/// At most [`crate::config::MAX_MOTIFS`] motifs.
+fn check_size(order: &[i64]) -> Result<()> {
+    if order.len() > crate::config::MAX_MOTIFS {
+        return Err(MimicError::Flag {
+            flag: "--order",
+            message: format!(
+                "{} motifs is past the limit of {}",
+                order.len(),
+                crate::config::MAX_MOTIFS
+            ),
+        });
+    }
+    Ok(())
 }
 
 fn check_scale(scale: f64) -> Result<()> {
@@ -93,6 +106,7 @@ pub fn durations_value(
 ) -> Result<serde_json::Value> {
     check_epsilon(epsilon)?;
     check_scale(time_scale)?;
+    check_size(order)?;
     let pathway = Pathway::from_order(order).map_err(flag_err("--order"))?;
     if alpha.len() != pathway.len() {
         return Err(MimicError::Flag {
@@ -106,7 +120,7 @@ pub fn durations_value(
     }
     let couplings = Couplings::teacher(alpha.to_vec()).map_err(flag_err("--alpha"))?;
     let net = Network::new(pathway, couplings, epsilon)?;
-    let d = measure_durations(&net, &MeasureOptions::default()).map_err(|e| match e {
+    let d = measure_durations(&net, &crate::interrupt::measuring()).map_err(|e| match e {
         wlc::WlcError::NoSwitching { .. } => flag_err("--alpha/--epsilon")(e),
         other => other.into(),
     })?;
@@ -165,6 +179,7 @@ pub fn calibrate_value(
     if let Some(s) = time_scale {
         check_scale(s)?;
     }
+    check_size(order)?;
     let pathway = Pathway::from_order(order).map_err(flag_err("--order"))?;
     if durations.len() != pathway.len() {
         return Err(MimicError::Flag {
@@ -194,7 +209,7 @@ pub fn calibrate_value(
         durations,
         epsilon,
         time_scale,
-        &CalibrateOptions::default(),
+        &crate::interrupt::calibrating(),
     )
     .map_err(|e| match e {
         wlc::WlcError::UnreachableDuration { .. } | wlc::WlcError::CalibrationFailed { .. } => {
@@ -230,7 +245,7 @@ pub fn on_time_curve(n: usize, epsilon: f64, time_scale: f64) -> Vec<(f64, f64)>
             let a = 0.05 * k as f64;
             let pathway = Pathway::ascending(n).ok()?;
             let net = Network::new(pathway, Couplings::teacher(vec![a; n]).ok()?, epsilon).ok()?;
-            let d = measure_durations(&net, &MeasureOptions::default()).ok()?;
+            let d = measure_durations(&net, &wlc::MeasureOptions::default()).ok()?;
             let mean = d.on_time.iter().sum::<f64>() / n as f64;
             Some((a, mean * time_scale))
         })

@@ -114,7 +114,7 @@ pub fn run_observed(
         })
     });
     let gamma0 = section.map_or_else(Vec::new, |s| s.gamma0(n));
-    let (staging, root) = Staging::begin(out)?;
+    let (staging, root) = Staging::begin_reading(out, &cfg.inputs())?;
     let dir = OutputDir::create(&root)?;
     let mut recorder = Recorder::new(
         thin,

@@ -1,22 +1,33 @@
 //! A run's output folder, whole or not at all: the run writes into a fresh staging folder
 //! beside the target and swaps it in at the end, so the target always holds one whole run —
 //! the previous one or the new one, never a mix, never a previous run's stale files. A lock
-//! beside the target makes a second run into the same folder refuse at once; a target that is
-//! not a folder mimic wrote (a file, a device, a FIFO, a folder of other files) is refused.
+//! beside the target ([`OutputLock`]) makes a second run into the same folder refuse at once.
+//!
+//! Files a user added to a run folder (notes, an analysis) are kept: the marker file lists
+//! what the run wrote, and whatever else the folder holds moves into the new run at the
+//! swap. A target that is not a folder (a file, a device, a FIFO, a link), a non-empty folder
+//! no mimic run wrote, and a folder holding a file the run reads are refused.
 
 use crate::error::{MimicError, Result};
+use crate::lock::OutputLock;
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-/// The file that marks a folder as a mimic run's output (so a rerun may replace it).
+/// The file that marks a folder as a mimic run's output (so a rerun may replace it); it lists
+/// the files the run wrote, one relative path per line after the version line.
 pub const MARKER: &str = ".mimic-run";
+
+/// The file that marks a staging folder as mimic's own (so a later run may clear it).
+pub const STAGING_MARKER: &str = ".mimic-staging";
 
 /// A run in progress into `target`.
 #[derive(Debug)]
 pub struct Staging {
     target: PathBuf,
     staging: PathBuf,
-    lock: PathBuf,
-    committed: bool,
+    _lock: OutputLock,
+    /// Drop leaves the staging folder alone: committed, or kept for the user to recover.
+    keep: bool,
 }
 
 fn refused(target: &Path, why: &str) -> MimicError {
@@ -31,10 +42,6 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> MimicError + '_ {
         path: path.to_path_buf(),
         source,
     }
-}
-
-fn alive(pid: u32) -> bool {
-    Path::new(&format!("/proc/{pid}")).exists()
 }
 
 impl Staging {
@@ -55,24 +62,26 @@ impl Staging {
     /// A target that is not a folder mimic wrote; another run writing into it; a folder that
     /// cannot be made.
     pub fn begin(target: &Path) -> Result<(Self, PathBuf)> {
-        if let Ok(meta) = std::fs::symlink_metadata(target) {
-            if !meta.is_dir() {
-                return Err(refused(
-                    target,
-                    "is not a folder (a file, a device, a FIFO or a link): refusing to write there; give a new or empty folder",
-                ));
-            }
-            let empty = std::fs::read_dir(target)
-                .map_err(io(target))?
-                .next()
-                .is_none();
-            if !empty && !target.join(MARKER).exists() {
-                return Err(refused(
-                    target,
-                    "holds files no mimic run wrote: refusing to replace them; give a new or empty folder",
-                ));
-            }
-        }
+        Self::begin_reading(target, &[])
+    }
+
+    /// [`Staging::begin`], refusing a target that holds one of `inputs` (the config being
+    /// run or rendered, a recording): the run would replace what it reads.
+    ///
+    /// ```
+    /// let dir = std::env::temp_dir().join("mimic-doc-staging-reading");
+    /// std::fs::create_dir_all(&dir).unwrap();
+    /// std::fs::write(dir.join(mimic::staging::MARKER), "mimic\n").unwrap();
+    /// std::fs::write(dir.join("learned.toml"), "").unwrap();
+    /// let input = dir.join("learned.toml");
+    /// let err = mimic::staging::Staging::begin_reading(&dir, &[input.as_path()]).unwrap_err();
+    /// assert!(err.to_string().contains("reads"), "{err}");
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Staging::begin`], and a target holding one of `inputs`.
+    pub fn begin_reading(target: &Path, inputs: &[&Path]) -> Result<(Self, PathBuf)> {
+        check_target(target, inputs)?;
         let name = target
             .file_name()
             .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
@@ -81,100 +90,218 @@ impl Staging {
             _ => PathBuf::from("."),
         };
         std::fs::create_dir_all(&parent).map_err(io(&parent))?;
-        let lock = parent.join(format!(".{name}.lock"));
-        take_lock(&lock, target)?;
-        let pid = std::process::id();
-        // Staging folders left by killed runs: remove them (their process is gone).
+        let lock = OutputLock::take(target, "--out")?;
+        // Holding the lock, any staging folder of ours for this target is a killed run's.
+        let prefix = format!(".{name}.staging-");
         if let Ok(entries) = std::fs::read_dir(&parent) {
-            let prefix = format!(".{name}.staging-");
             for e in entries.flatten() {
-                let file = e.file_name().to_string_lossy().into_owned();
-                if let Some(p) = file
-                    .strip_prefix(&prefix)
-                    .and_then(|p| p.parse::<u32>().ok())
-                    && (p == pid || !alive(p))
-                {
+                let ours = e.file_name().to_string_lossy().starts_with(&prefix)
+                    && e.path().join(STAGING_MARKER).is_file();
+                if ours {
                     let _ = std::fs::remove_dir_all(e.path());
                 }
             }
         }
-        let staging = parent.join(format!(".{name}.staging-{pid}"));
+        let staging = fresh_folder(&parent, &prefix)?;
         let me = Self {
             target: target.to_path_buf(),
             staging: staging.clone(),
-            lock,
-            committed: false,
+            _lock: lock,
+            keep: false,
         };
-        std::fs::create_dir(&staging).map_err(io(&staging))?;
-        std::fs::write(
-            staging.join(MARKER),
-            concat!("mimic ", env!("CARGO_PKG_VERSION"), "\n"),
-        )
-        .map_err(io(&staging))?;
+        std::fs::write(staging.join(STAGING_MARKER), "").map_err(io(&staging))?;
         Ok((me, staging))
     }
 
-    /// Swap the finished run in place of the target.
+    /// Swap the finished run in place of the target; the files a user added to the previous
+    /// run's folder move into the new one.
     ///
     /// # Errors
-    /// A rename that fails (the target then still holds the previous run).
+    /// A rename that fails (the target then still holds the previous run), or a user's file
+    /// whose name the new run also wrote (the new run is then left in its staging folder).
     pub fn commit(mut self) -> Result<()> {
+        let _ = std::fs::remove_file(self.staging.join(STAGING_MARKER));
+        let written = files_under(&self.staging);
+        let mut marker = concat!("mimic ", env!("CARGO_PKG_VERSION"), "\n").to_string();
+        for f in &written {
+            marker.push_str(&f.to_string_lossy());
+            marker.push('\n');
+        }
+        std::fs::write(self.staging.join(MARKER), marker).map_err(io(&self.staging))?;
         if !self.target.exists() {
             std::fs::rename(&self.staging, &self.target).map_err(io(&self.target))?;
-        } else {
-            exchange(&self.staging, &self.target).map_err(io(&self.target))?;
-            // The staging path now holds the previous run.
-            let _ = std::fs::remove_dir_all(&self.staging);
+            self.keep = true;
+            return Ok(());
         }
-        self.committed = true;
+        let users = user_entries(&self.target);
+        if let Some(clash) = users.iter().find(|u| self.staging.join(u).exists()) {
+            self.keep = true;
+            return Err(refused(
+                &self.target,
+                &format!(
+                    "holds {}, which no mimic run wrote, and the new run writes a file of that name: the previous run is left as it was and the new one is in {}; move your file and rename that folder",
+                    clash.display(),
+                    self.staging.display()
+                ),
+            ));
+        }
+        exchange(&self.staging, &self.target).map_err(io(&self.target))?;
+        self.keep = true;
+        // The staging path now holds the previous run: bring the user's files across.
+        for u in &users {
+            let (from, to) = (self.staging.join(u), self.target.join(u));
+            let moved = to
+                .parent()
+                .map_or(Ok(()), std::fs::create_dir_all)
+                .and_then(|()| std::fs::rename(&from, &to));
+            if let Err(e) = moved {
+                return Err(refused(
+                    &self.target,
+                    &format!(
+                        "the new run is in place, but your {} could not be moved back from the previous run's folder {} ({e}): it is still there",
+                        u.display(),
+                        self.staging.display()
+                    ),
+                ));
+            }
+        }
+        let _ = std::fs::remove_dir_all(&self.staging);
         Ok(())
     }
 }
 
 impl Drop for Staging {
     fn drop(&mut self) {
-        if !self.committed {
+        if !self.keep {
             let _ = std::fs::remove_dir_all(&self.staging);
         }
-        let _ = std::fs::remove_file(&self.lock);
     }
 }
 
-/// Create the lock file, or say who holds it; a lock whose process is gone is taken over.
-fn take_lock(lock: &Path, target: &Path) -> Result<()> {
-    for _ in 0..2 {
-        match std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(lock)
-        {
-            Ok(mut f) => {
-                use std::io::Write;
-                let _ = writeln!(f, "{}", std::process::id());
-                return Ok(());
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                let holder = std::fs::read_to_string(lock)
-                    .ok()
-                    .and_then(|s| s.trim().parse::<u32>().ok());
-                match holder {
-                    Some(pid) if alive(pid) => {
-                        return Err(refused(
-                            target,
-                            &format!(
-                                "another mimic run (pid {pid}) is writing into it; wait for it or give another folder"
-                            ),
-                        ));
-                    }
-                    _ => {
-                        let _ = std::fs::remove_file(lock);
-                    }
+/// What [`Staging::begin_reading`] refuses, checked before any work: a target that is not a
+/// folder, a non-empty folder no mimic run wrote, a folder holding one of `inputs`.
+///
+/// ```
+/// let file = std::env::temp_dir().join("mimic-doc-check-target.txt");
+/// std::fs::write(&file, "precious").unwrap();
+/// assert!(mimic::staging::check_target(&file, &[]).is_err());
+/// ```
+///
+/// # Errors
+/// The refusal, naming the target and why.
+pub fn check_target(target: &Path, inputs: &[&Path]) -> Result<()> {
+    if let Ok(meta) = std::fs::symlink_metadata(target) {
+        if !meta.is_dir() {
+            return Err(refused(
+                target,
+                "is not a folder (a file, a device, a FIFO or a link): refusing to write there; give a new or empty folder",
+            ));
+        }
+        let empty = std::fs::read_dir(target)
+            .map_err(io(target))?
+            .next()
+            .is_none();
+        if !empty && !target.join(MARKER).exists() {
+            return Err(refused(
+                target,
+                "holds files no mimic run wrote: refusing to replace them; give a new or empty folder",
+            ));
+        }
+        if let Ok(root) = target.canonicalize() {
+            for input in inputs {
+                if input.canonicalize().is_ok_and(|i| i.starts_with(&root)) {
+                    return Err(refused(
+                        target,
+                        &format!(
+                            "holds {}, which this run reads: the run would replace it; write to another folder",
+                            input.display()
+                        ),
+                    ));
                 }
             }
-            Err(e) => return Err(io(lock)(e)),
         }
     }
-    Err(refused(target, "its lock could not be taken"))
+    Ok(())
+}
+
+/// A staging folder that did not exist: `{prefix}{pid}`, or with a counter after it when a
+/// folder of that name (perhaps a user's) is there.
+fn fresh_folder(parent: &Path, prefix: &str) -> Result<PathBuf> {
+    let pid = std::process::id();
+    for k in 0..1000 {
+        let name = match k {
+            0 => format!("{prefix}{pid}"),
+            _ => format!("{prefix}{pid}-{k}"),
+        };
+        let path = parent.join(name);
+        match std::fs::create_dir(&path) {
+            Ok(()) => return Ok(path),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+            Err(e) => return Err(io(&path)(e)),
+        }
+    }
+    Err(io(parent)(std::io::Error::other(
+        "no free name for a staging folder",
+    )))
+}
+
+/// Every file under `root`, as paths relative to it, sorted.
+fn files_under(root: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![PathBuf::new()];
+    while let Some(rel) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(root.join(&rel)) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let path = rel.join(e.file_name());
+            if e.file_type().is_ok_and(|t| t.is_dir()) {
+                stack.push(path);
+            } else {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// What in a previous run's folder its marker does not list: the user's files, and folders
+/// holding nothing the run wrote (moved whole). A marker without a list (written before the
+/// list existed) claims the whole folder.
+fn user_entries(run: &Path) -> Vec<PathBuf> {
+    let Ok(marker) = std::fs::read_to_string(run.join(MARKER)) else {
+        return Vec::new();
+    };
+    let written: BTreeSet<PathBuf> = marker.lines().skip(1).map(PathBuf::from).collect();
+    if written.is_empty() {
+        return Vec::new();
+    }
+    let folders: BTreeSet<PathBuf> = written
+        .iter()
+        .flat_map(|f| f.ancestors().skip(1).map(Path::to_path_buf))
+        .collect();
+    let mut out = Vec::new();
+    let mut stack = vec![PathBuf::new()];
+    while let Some(rel) = stack.pop() {
+        let Ok(entries) = std::fs::read_dir(run.join(&rel)) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let path = rel.join(e.file_name());
+            if path == Path::new(MARKER) || written.contains(&path) {
+                continue;
+            }
+            let dir = e.file_type().is_ok_and(|t| t.is_dir());
+            if dir && folders.contains(&path) {
+                stack.push(path);
+            } else {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    out
 }
 
 /// Swap two paths at once (Linux `renameat2(RENAME_EXCHANGE)`); elsewhere, two renames.

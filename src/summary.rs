@@ -9,7 +9,7 @@ use engine::Outcome;
 use engine::plugin::{HeardRecording, Listening};
 use learning::{Learner, Phase};
 use serde::Serialize;
-use wlc::{Couplings, MeasureOptions, Network, Pathway, measure_durations};
+use wlc::{Couplings, Network, Pathway, measure_durations};
 
 /// An order as people write it: "1 → 3 → 2".
 ///
@@ -380,7 +380,7 @@ pub fn learned_sections(
             .ok()
         })
         .filter(|_| alpha_learned.iter().all(|g| *g > 0.0 && *g < 1.0))
-        .and_then(|net| measure_durations(&net, &MeasureOptions::default()).ok())
+        .and_then(|net| measure_durations(&net, &wlc::MeasureOptions::default()).ok())
         .map(|d| d.seconds(scale));
     let teacher_d = teacher.durations.seconds(scale);
     let duration_errors = durations_s

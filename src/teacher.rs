@@ -4,8 +4,8 @@
 use crate::config::{Config, DEFAULT_TIME_SCALE_S, TeacherConfig, TeacherRhythm};
 use crate::error::Result;
 use wlc::{
-    CalibrateOptions, Calibration, Couplings, Durations, MeasureOptions, Network, calibrate,
-    initial_state, measure_durations,
+    Calibration, Couplings, Durations, MeasureOptions, Network, calibrate, initial_state,
+    measure_durations,
 };
 
 /// A teacher ready to run.
@@ -26,8 +26,27 @@ impl Teacher {
     /// durations.
     ///
     /// # Errors
-    /// Calibration or measurement failures (an unreachable duration, a network that settles).
+    /// Calibration or measurement failures (an unreachable duration, a network that settles),
+    /// or Ctrl-C (the process's [`crate::interrupt`] flag) while measuring.
     pub fn from_config(cfg: &Config, teacher: &TeacherConfig) -> Result<Self> {
+        Self::from_config_stopping(cfg, teacher, crate::interrupt::installed())
+    }
+
+    /// [`Teacher::from_config`] stopped by `stop` (`StopFlag::default()`: never; for what is
+    /// built after a run was stopped, to write its outputs).
+    ///
+    /// # Errors
+    /// As [`Teacher::from_config`].
+    pub fn from_config_stopping(
+        cfg: &Config,
+        teacher: &TeacherConfig,
+        stop: wlc::StopFlag,
+    ) -> Result<Self> {
+        let measure = MeasureOptions {
+            integration: cfg.integration,
+            stop,
+            ..MeasureOptions::default()
+        };
         let pathway = teacher.pathway.clone();
         let (couplings, time_scale_s, calibration) = match &teacher.rhythm {
             TeacherRhythm::Alpha(alpha) => (
@@ -49,33 +68,28 @@ impl Teacher {
                     d,
                     cfg.epsilon,
                     scale,
-                    &CalibrateOptions::default(),
+                    &wlc::CalibrateOptions {
+                        measure: measure.clone(),
+                        ..wlc::CalibrateOptions::default()
+                    },
                 )
                 .map_err(|e| match e {
                     wlc::WlcError::UnreachableDuration { .. } => {
-                        crate::error::MimicError::Infeasible {
-                            file: cfg.path.clone(),
-                            key: "teacher.durations_s",
-                            message: e.to_string(),
-                        }
+                        cfg.infeasible(cfg.rhythm_key(), e.to_string())
                     }
                     wlc::WlcError::CalibrationFailed { .. } => {
                         // Name the two motifs whose targets are furthest apart.
                         let by = |a: &(usize, &f64), b: &(usize, &f64)| a.1.total_cmp(b.1);
                         let longest = d.iter().enumerate().max_by(by).map_or((0, 0.0), |(j, v)| (j, *v));
                         let shortest = d.iter().enumerate().min_by(by).map_or((0, 0.0), |(j, v)| (j, *v));
-                        crate::error::MimicError::Infeasible {
-                            file: cfg.path.clone(),
-                            key: "teacher.durations_s",
-                            message: format!(
+                        cfg.infeasible(cfg.rhythm_key(), format!(
                                 "{e}: one network cannot make these on-times together; motif {} ({} s) is {:.3e} times motif {} ({} s): bring the targets closer",
                                 longest.0 + 1,
                                 longest.1,
                                 longest.1 / shortest.1,
                                 shortest.0 + 1,
                                 shortest.1
-                            ),
-                        }
+                            ))
                     }
                     other => other.into(),
                 })?;
@@ -87,15 +101,24 @@ impl Teacher {
             }
         };
         let network = Network::new(pathway, couplings, cfg.epsilon)?;
-        let durations =
-            measure_durations(&network, &MeasureOptions::default()).map_err(|e| match e {
-                wlc::WlcError::NoSwitching { .. } => crate::error::MimicError::Infeasible {
-                    file: cfg.path.clone(),
-                    key: "network.epsilon",
-                    message: format!("{e} (the teacher does not cycle with this ε and α)"),
-                },
-                other => other.into(),
-            })?;
+        // Measured as the run integrates it (the active set at large n: the same on-times
+        // within 1e-9, in a time linear in n).
+        let durations = measure_durations(&network, &measure).map_err(|e| match e {
+            wlc::WlcError::NoSwitching { .. } => cfg.infeasible(
+                "network.epsilon",
+                format!("{e} (the teacher does not cycle with this ε and α)"),
+            ),
+            // ε so near 1/(n − 1) that the first motif starts at 1 − (n − 1)ε ≈ 0.
+            wlc::WlcError::StepSizeUnderflow { .. } => cfg.infeasible(
+                "network.epsilon",
+                format!(
+                    "the teacher network cannot be integrated at ε = {} with n = {} ({e}): the paper's ε is 1e-4; allowed ε ≪ 1/n",
+                    cfg.epsilon,
+                    network.len()
+                ),
+            ),
+            other => other.into(),
+        })?;
         Ok(Self {
             network,
             time_scale_s,

@@ -355,3 +355,162 @@ fn mutated_command_lines_never_panic_and_name_the_flag() {
     }
     eprintln!("fuzz command lines: {done} cases, 0 panics");
 }
+
+/// A CSV or JSON text mutated line by line: cells replaced by odd values, lines dropped,
+/// repeated, cut short or swapped.
+fn mutate_table(text: &str, rng: &mut ChaCha8Rng) -> String {
+    const CELLS: &[&str] = &[
+        "nan",
+        "inf",
+        "-inf",
+        "-1",
+        "0",
+        "1e308",
+        "5e-324",
+        "1e20",
+        "",
+        "x",
+        "\"1\"",
+        "1.9",
+        "18446744073709551616",
+        "-0",
+        "1e-20",
+        "3,3",
+    ];
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    for _ in 0..rng.random_range(1..5) {
+        if lines.is_empty() {
+            break;
+        }
+        let i = rng.random_range(0..lines.len());
+        match rng.random_range(0..6) {
+            0 => {
+                let mut cells: Vec<String> = lines[i].split(',').map(str::to_string).collect();
+                let k = rng.random_range(0..cells.len());
+                cells[k] = CELLS[rng.random_range(0..CELLS.len())].to_string();
+                lines[i] = cells.join(",");
+            }
+            1 => {
+                lines.remove(i);
+            }
+            2 => {
+                let l = lines[i].clone();
+                lines.insert(i, l);
+            }
+            3 => {
+                let cut = rng.random_range(0..=lines[i].len());
+                lines[i] = lines[i].chars().take(cut).collect();
+            }
+            4 => {
+                let j = rng.random_range(0..lines.len());
+                lines.swap(i, j);
+            }
+            _ => lines[i].push_str(",0"),
+        }
+    }
+    let mut out = lines.join("\n");
+    if rng.random_range(0..4) > 0 {
+        out.push('\n');
+    }
+    out
+}
+
+/// Activity and path CSVs, sweep parts and `--learned` summaries — made by mimic itself, then
+/// mutated — read by the code that reads them: Ok or an error naming the file, never a panic.
+#[test]
+fn mutated_tables_never_panic_and_name_their_file() {
+    let dir = std::env::temp_dir().join(format!("mimic-fuzz-tables-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    // A run with a learner: its activity.csv and summary.json are the seeds.
+    let cfg = Config::load(&root.join("configs/paper-3-neurons.toml")).unwrap();
+    let run = dir.join("run");
+    mimic::session::run(&cfg, &run).unwrap();
+    let activity = std::fs::read_to_string(run.join("activity.csv")).unwrap();
+    let activity: String = activity
+        .lines()
+        .take(4000)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let summary = std::fs::read_to_string(run.join("summary.json")).unwrap();
+    // A path: the flower teacher's, sampled by its camera.
+    let robot = Config::load(&root.join("configs/robot-flower.toml")).unwrap();
+    let robot_run = dir.join("robot");
+    let mut short = robot.clone();
+    short.run.periods = 2;
+    mimic::session::run(&short, &robot_run).unwrap();
+    let path_csv = std::fs::read_to_string(robot_run.join("teacher_path.csv")).unwrap();
+    let path_csv: String = path_csv
+        .lines()
+        .map(|l| l.split(',').take(3).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    let robot_table = &robot.backend.as_ref().expect("a robot backend").backend;
+    let opts = mimic::sweep::SweepOptions {
+        sizes: vec![3, 4],
+        count: 2,
+        seed: 1,
+        alpha_range: (0.1, 0.9),
+        epsilon: 1e-4,
+        dt: 0.1,
+        progress: false,
+        integration: wlc::Integration::Auto,
+    };
+    let rows = mimic::sweep::sweep(&opts).unwrap();
+    let sweep_csv = mimic::sweep::rows_csv(&opts, &rows);
+
+    let (cases, time) = budget();
+    let cases = (cases / 50).max(200);
+    let mut rng = ChaCha8Rng::seed_from_u64(20261218);
+    let start = Instant::now();
+    let (mut done, mut accepted) = (0usize, 0usize);
+    let registry = mimic::Registry::default();
+    while done < cases && start.elapsed() < time / 4 {
+        let kind = done % 4;
+        let (seed, name) = match kind {
+            0 => (&activity, "activity.csv"),
+            1 => (&path_csv, "path.csv"),
+            2 => (&sweep_csv, "part.csv"),
+            _ => (&summary, "summary.json"),
+        };
+        let text = mutate_table(seed, &mut rng);
+        let case_dir = dir.join(format!("case-{kind}"));
+        std::fs::create_dir_all(&case_dir).unwrap();
+        let file = case_dir.join(name);
+        std::fs::write(&file, &text).unwrap();
+        let shown = file.display().to_string();
+        let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<(), String> {
+            match kind {
+                0 => mimic::activity::read(&file, 3).map(|_| ()),
+                1 => robot_table
+                    .read_recording(&file)
+                    .unwrap_or_else(|| Err("the robot reads paths".into()))
+                    .map(|_| ()),
+                2 => mimic::sweep::read_rows(&file, "PART")
+                    .map(|_| ())
+                    .map_err(|e| e.to_string()),
+                _ => mimic::drive::learned_config(&case_dir, &registry)
+                    .map(|_| ())
+                    .map_err(|e| e.to_string()),
+            }
+        }));
+        let Ok(outcome) = outcome else {
+            panic!("case {done} ({name}) panicked on:\n{text}");
+        };
+        match outcome {
+            Ok(()) => accepted += 1,
+            Err(msg) => assert!(
+                msg.contains(&shown) || kind == 3,
+                "case {done} ({name}): the message does not name the file: {msg}"
+            ),
+        }
+        done += 1;
+    }
+    eprintln!(
+        "fuzz tables: {done} cases in {:.1} s: {accepted} accepted, {} rejected, 0 panics",
+        start.elapsed().as_secs_f64(),
+        done - accepted
+    );
+    assert!(done >= 200, "only {done} cases in the time budget");
+    let _ = std::fs::remove_dir_all(&dir);
+}

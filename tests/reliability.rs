@@ -138,7 +138,7 @@ fn a_second_run_into_the_same_folder_refuses_at_once() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("another mimic run (pid"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("another mimic is writing it"));
     assert!(first.wait().unwrap().success());
     assert_eq!(summary(&out)["config"]["path"], "configs/robot-flower.toml");
     no_leftovers(&out);
@@ -189,15 +189,24 @@ fn outputs_never_replace_what_mimic_did_not_write() {
 fn check_and_run_reject_the_same_configs_with_the_same_message() {
     let dir = fresh("same");
     std::fs::create_dir_all(&dir).unwrap();
-    let big: Vec<String> = (1..=10_002).map(|j| j.to_string()).collect();
+    let big: Vec<String> = (1..=1002).map(|j| j.to_string()).collect();
+    let huge: Vec<String> = (1..=2001).map(|j| j.to_string()).collect();
     let cases = [
         (
             format!(
-                "[network]\nepsilon = 1e-4\n[teacher]\norder = [{}]\nalpha = [{}]\n",
+                "[network]\nepsilon = 1e-3\n[teacher]\norder = [{}]\nalpha = [{}]\n",
                 big.join(","),
-                vec!["0.5"; 10_002].join(",")
+                vec!["0.5"; 1002].join(",")
             ),
-            "network.epsilon: 0.0001 allows at most n = 10000 motifs",
+            "network.epsilon: 0.001 allows at most n = 1000 motifs",
+        ),
+        (
+            format!(
+                "[teacher]\norder = [{}]\nalpha = [{}]\n",
+                huge.join(","),
+                vec!["0.5"; 2001].join(",")
+            ),
+            "teacher.order: 2001 motifs is past the limit of 2000",
         ),
         (
             "[network]\ntime_scale_s = 1e-10\n[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 0.5, 0.3]\n[learner]\n".into(),

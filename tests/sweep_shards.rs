@@ -76,7 +76,7 @@ fn four_slurm_shards_merge_into_the_unsharded_csv_byte_for_byte() {
     let jobs: Vec<&str> = part1
         .lines()
         .skip(1)
-        .map(|l| l.rsplit(',').next().unwrap())
+        .map(|l| l.split(',').nth(8).unwrap())
         .collect();
     assert_eq!(jobs, ["0", "4", "8", "12", "16", "20"]);
 
@@ -123,7 +123,9 @@ fn four_slurm_shards_merge_into_the_unsharded_csv_byte_for_byte() {
         &[],
     );
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("teacher 1 is in no part"));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("teacher 1 of the sweep's 21 is in no part")
+    );
     assert!(!dir.join("x.csv").exists());
 }
 

@@ -144,5 +144,12 @@ def sweep_teacher(
 ) -> dict[str, Any]:
     """One sweep teacher's row."""
 
-def sweep_csv(rows: Sequence[dict[str, Any]]) -> str:
-    """The CSV `mimic sweep --out` writes for these rows, byte for byte."""
+def sweep_csv(
+    rows: Sequence[dict[str, Any]],
+    alpha_min: float = 0.1,
+    alpha_max: float = 0.9,
+    epsilon: float = 1e-4,
+    dt: float = 0.1,
+) -> str:
+    """The CSV `mimic sweep --out` writes for the rows of a whole sweep (in row order) made
+    with these options, byte for byte."""

@@ -101,6 +101,9 @@ pub enum TeacherRhythm {
     Durations(Vec<f64>),
 }
 
+/// The most motifs a config (or a sweep's teacher, or `mimic durations`) may have.
+pub const MAX_MOTIFS: usize = 2000;
+
 /// The validated teacher section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TeacherConfig {
@@ -267,6 +270,25 @@ impl Prepared {
 }
 
 impl Config {
+    /// The files a run of this config reads: the config itself and the teacher's file (a
+    /// recording, a path or an activity), so that no run writes over what it reads.
+    ///
+    /// ```
+    /// let cfg = mimic::config::Config::parse(std::path::Path::new("pair.toml"),
+    ///     "[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 0.6, 0.8]\n").unwrap();
+    /// assert_eq!(cfg.inputs(), vec![std::path::Path::new("pair.toml")]);
+    /// ```
+    pub fn inputs(&self) -> Vec<&Path> {
+        let mut out = vec![self.path.as_path()];
+        match &self.teacher {
+            TeacherInput::Recording { file, .. } | TeacherInput::Activity { file, .. } => {
+                out.push(file);
+            }
+            TeacherInput::Given(_) | TeacherInput::Live(_) => {}
+        }
+        out
+    }
+
     /// Read and validate a config file with the default plug-ins.
     ///
     /// # Errors
@@ -446,6 +468,52 @@ impl Config {
             run,
             backend,
         })
+    }
+
+    /// A config whose values cannot work together, blamed on `key` and located at the key's
+    /// value in the file when the file writes it.
+    ///
+    /// ```
+    /// let cfg = mimic::config::Config::parse(std::path::Path::new("pair.toml"),
+    ///     "[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 0.6, 0.8]\n").unwrap();
+    /// let e = cfg.infeasible("teacher.alpha", "too fast".into());
+    /// assert_eq!(e.to_string(), "pair.toml:3:9: teacher.alpha: too fast");
+    /// ```
+    pub fn infeasible(&self, key: &'static str, message: String) -> MimicError {
+        let at = engine::config::offset_of_key(&self.source, key).map(|offset| {
+            let before = &self.source[..offset];
+            let line = before.matches('\n').count() + 1;
+            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            (line, column)
+        });
+        MimicError::Infeasible {
+            file: self.path.clone(),
+            at,
+            key,
+            message,
+        }
+    }
+
+    /// The key the teacher's durations come from, in the user's words: `teacher.durations_s`,
+    /// `teacher.alpha` (with the time scale), or the file they were read from
+    /// (`teacher.recording`, `teacher.path`, `teacher.activity`), or `teacher.live`.
+    ///
+    /// ```
+    /// let cfg = mimic::config::Config::parse(std::path::Path::new("pair.toml"),
+    ///     "[teacher]\norder = [1, 3, 2]\nalpha = [0.2, 0.6, 0.8]\n").unwrap();
+    /// assert_eq!(cfg.rhythm_key(), "teacher.alpha");
+    /// ```
+    pub fn rhythm_key(&self) -> &'static str {
+        match &self.teacher {
+            TeacherInput::Given(TeacherConfig {
+                rhythm: TeacherRhythm::Durations(_),
+                ..
+            }) => "teacher.durations_s",
+            TeacherInput::Given(_) => "teacher.alpha",
+            TeacherInput::Recording { key, .. } => key,
+            TeacherInput::Activity { .. } => "teacher.activity",
+            TeacherInput::Live(_) => "teacher.live",
+        }
     }
 
     /// Number of neurons (motifs).

@@ -71,7 +71,7 @@ pub(super) fn network(
     raw: Option<&RawNetwork>,
 ) -> Result<(f64, Option<f64>, wlc::Integration)> {
     let Some(net) = raw else {
-        return Ok((DEFAULT_EPSILON, None, wlc::Integration::Full));
+        return Ok((DEFAULT_EPSILON, None, wlc::Integration::Auto));
     };
     let epsilon = src.scalar(
         "network.epsilon",
@@ -90,10 +90,11 @@ pub(super) fn network(
             "a finite number of seconds per model time unit > 0",
         )?),
     };
+    // "auto" first: the default (full below n = 16, where the two agree to 1e-9 anyway).
     let integration = src.choice(
         "network.integration",
         &net.integration,
-        &wlc::Integration::NAMES,
+        &["auto", "full", "active-set"],
         "way to integrate the teacher network",
         0..0,
     )?;
@@ -108,6 +109,17 @@ pub(super) fn order(
     order: &Spanned<Vec<Spanned<i64>>>,
 ) -> Result<(Vec<usize>, Pathway)> {
     let values: Vec<i64> = order.get_ref().iter().map(|v| *v.get_ref()).collect();
+    if values.len() > super::MAX_MOTIFS {
+        return Ok(src.error(
+            order.span(),
+            key,
+            format!(
+                "{} motifs is past the limit of {}: a network's work grows as n² per period (n = 2000 takes about a minute to plan with the full integrator)",
+                values.len(),
+                super::MAX_MOTIFS
+            ),
+        )?);
+    }
     match Pathway::from_order(&values) {
         Ok(p) => Ok((
             values.iter().map(|&v| v as usize).collect(),

@@ -74,7 +74,16 @@ fn the_integration_is_chosen_by_name() {
     assert_eq!(parse("\"full\""), wlc::Integration::Full);
     assert_eq!(
         err(&text("\"fast\"")),
-        "c.toml:2:15: network.integration: \"fast\" is not a way to integrate the teacher network: allowed \"full\", \"active-set\", \"auto\""
+        "c.toml:2:15: network.integration: \"fast\" is not a way to integrate the teacher network: allowed \"auto\", \"full\", \"active-set\""
     );
     assert!(err(&text("3")).contains("network.integration"));
+    // Not given: auto (the active set at n ≥ 16 and ε ≤ 1e-4, in full below).
+    let none = "[teacher]\norder = [1, 2, 3]\nalpha = [0.5, 0.5, 0.5]\n";
+    let plain = Config::parse(Path::new("c.toml"), none).unwrap();
+    assert_eq!(plain.integration, wlc::Integration::Auto);
+    let given = Config::parse(
+        Path::new("c.toml"),
+        &format!("[network]\nepsilon = 1e-4\n{none}"),
+    );
+    assert_eq!(given.unwrap().integration, wlc::Integration::Auto);
 }

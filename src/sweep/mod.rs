@@ -4,7 +4,9 @@
 mod rows;
 mod shard;
 
-pub use rows::{HEADER, merge, parse_row, read_rows, row_line};
+pub use rows::{
+    HEADER, LEGACY_HEADER, Origin, SweepFile, merge, parse_row, plausible, read_rows, row_line,
+};
 pub use shard::Shard;
 
 use crate::error::{MimicError, Result};
@@ -18,6 +20,9 @@ use wlc::{
     Couplings, Integration, MeasureOptions, Network, NetworkSolver, Pathway, PeriodicSolver,
     Tolerances, initial_state, measure_durations,
 };
+
+/// The largest network a sweep may have ([`crate::config::MAX_MOTIFS`]).
+pub const MAX_SIZE: usize = crate::config::MAX_MOTIFS;
 
 /// Settings of a sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -269,7 +274,7 @@ pub fn check(opts: &SweepOptions) -> Result<()> {
     if let Some(&n) = opts.sizes.iter().find(|&&n| n < 3) {
         return Err(MimicError::Flag {
             flag: "--n",
-            message: format!("{n} is out of range: allowed sizes 3..=2000"),
+            message: format!("{n} is out of range: allowed sizes 3..={MAX_SIZE}"),
         });
     }
     if !(opts.dt >= 1e-3 && opts.dt <= 1.0) {
@@ -291,10 +296,25 @@ pub fn check(opts: &SweepOptions) -> Result<()> {
             ),
         });
     }
-    if let Some(&n) = opts.sizes.iter().find(|&&n| n > 2000) {
+    // x0 = (1 − (n − 1)ε, ε, …, ε) must be a positive state, as in a config.
+    if let Some(&n) = opts
+        .sizes
+        .iter()
+        .find(|&&n| (n - 1) as f64 * opts.epsilon >= 1.0)
+    {
+        let n_max = ((1.0 / opts.epsilon) - 1e-12).floor() as usize + 1;
+        return Err(MimicError::Flag {
+            flag: "--epsilon",
+            message: format!(
+                "{} allows networks of at most n = {n_max} (the first neuron starts at 1 − (n − 1)ε, which must stay > 0), but --n has {n}: a smaller --epsilon (the paper's is 1e-4) or smaller sizes",
+                opts.epsilon
+            ),
+        });
+    }
+    if let Some(&n) = opts.sizes.iter().find(|&&n| n > MAX_SIZE) {
         return Err(MimicError::Flag {
             flag: "--n",
-            message: format!("{n} is out of range: allowed sizes 3..=2000"),
+            message: format!("{n} is out of range: allowed sizes 3..={MAX_SIZE}"),
         });
     }
     Ok(())
@@ -314,11 +334,14 @@ fn run_all(opts: &SweepOptions, jobs: Vec<(usize, u64)>) -> Result<Vec<SweepRow>
     rows
 }
 
-/// The CSV of a whole sweep, one row per teacher in row order (the bytes `mimic sweep` writes).
-pub fn rows_csv(rows: &[SweepRow]) -> String {
+/// The CSV of a whole sweep, one row per teacher in row order (the bytes `mimic sweep` writes
+/// for a sweep of these teachers with `opts`'s α range, ε, step and integration).
+pub fn rows_csv(opts: &SweepOptions, rows: &[SweepRow]) -> String {
+    let teachers: Vec<(usize, u64)> = rows.iter().map(|r| (r.n, r.seed)).collect();
+    let origin = Origin::of(opts, &teachers);
     let mut out = format!("{HEADER}\n");
     for (job, r) in rows.iter().enumerate() {
-        out.push_str(&row_line(job, r));
+        out.push_str(&row_line(job, r, &origin));
     }
     out
 }
@@ -354,33 +377,49 @@ pub fn run_to_file(
     use std::io::Write;
     use std::sync::atomic::Ordering;
     check(opts)?;
-    let jobs: Vec<(usize, usize, u64)> = teachers(opts)
+    let all = teachers(opts);
+    let origin = Origin::of(opts, &all);
+    let jobs: Vec<(usize, usize, u64)> = all
         .into_iter()
         .enumerate()
         .filter(|(j, _)| shard.owns(*j))
         .map(|(j, (n, seed))| (j, n, seed))
         .collect();
+    let _lock = crate::lock::OutputLock::take(out, "--out")?;
     let mut done = std::collections::BTreeMap::new();
-    if resume && out.exists() {
-        for (job, row) in read_rows(out)?.0 {
-            let ours = jobs
-                .binary_search_by_key(&job, |j| j.0)
-                .is_ok_and(|k| jobs[k].1 == row.n && jobs[k].2 == row.seed);
+    if out.exists() {
+        let file = read_rows(out, "--out")?;
+        if !resume && !file.rows.is_empty() {
+            return Err(MimicError::Flag {
+                flag: "--out",
+                message: format!(
+                    "{}: holds {} rows of a sweep already: --resume continues it (with the options that made it), or give another --out",
+                    out.display(),
+                    file.rows.len()
+                ),
+            });
+        }
+        let other = |job: usize, row: &SweepRow| MimicError::Flag {
+            flag: "--resume",
+            message: format!(
+                "{}: teacher {job} (n = {}, seed {}) is not one of this sweep's{}: it was made with other options; resume with the same --n, --count, --seed, --alpha-*, --epsilon, --dt, --integration and --shard",
+                out.display(),
+                row.n,
+                row.seed,
+                if shard.count > 1 {
+                    format!(" shard {}", shard.label())
+                } else {
+                    String::new()
+                }
+            ),
+        };
+        for (job, row) in file.rows {
+            let ours = file.origin.as_ref().is_none_or(|o| *o == origin)
+                && jobs
+                    .binary_search_by_key(&job, |j| j.0)
+                    .is_ok_and(|k| jobs[k].1 == row.n && jobs[k].2 == row.seed);
             if !ours {
-                return Err(MimicError::Flag {
-                    flag: "--resume",
-                    message: format!(
-                        "{}: teacher {job} (n = {}, seed {}) is not one of this sweep's{}: it was made with other options; resume with the same --n, --count, --seed and --shard",
-                        out.display(),
-                        row.n,
-                        row.seed,
-                        if shard.count > 1 {
-                            format!(" shard {}", shard.label())
-                        } else {
-                            String::new()
-                        }
-                    ),
-                });
+                return Err(other(job, &row));
             }
             done.insert(job, row);
         }
@@ -393,7 +432,7 @@ pub fn run_to_file(
     // The file as it stands: the header and the rows kept (a line cut short is dropped).
     let mut text = format!("{HEADER}\n");
     for (job, row) in &done {
-        text.push_str(&row_line(*job, row));
+        text.push_str(&row_line(*job, row, &origin));
     }
     replace_file(out, &text)?;
     let file = std::sync::Mutex::new(
@@ -422,7 +461,7 @@ pub fn run_to_file(
             let row = row.inspect_err(|_| {
                 failed.store(true, Ordering::Relaxed);
             })?;
-            let line = row_line(job, &row);
+            let line = row_line(job, &row, &origin);
             let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
             f.write_all(line.as_bytes()).map_err(write_err)?;
             bar.inc(1);
@@ -440,7 +479,7 @@ pub fn run_to_file(
     if !interrupted {
         let mut text = format!("{HEADER}\n");
         for (job, row) in &rows {
-            text.push_str(&row_line(*job, row));
+            text.push_str(&row_line(*job, row, &origin));
         }
         replace_file(out, &text)?;
     }

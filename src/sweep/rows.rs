@@ -3,27 +3,83 @@
 //! does not survive a round trip through f64 — and the rest in the shortest form that reads
 //! back to the same f64 (`engine::output::number`).
 
-use super::SweepRow;
+use super::{SweepOptions, SweepRow};
 use crate::error::{MimicError, Result};
 use engine::output::number;
 use std::path::Path;
 
-/// The header of a sweep's CSV (`job`: the teacher's place in the sweep's row order).
-pub const HEADER: &str = "n,seed,iterations,wiring_correct,periods_to_1e-3,kappa,max_true_residual,min_false_residual,job";
+/// The header of a sweep's CSV (`job`: the teacher's place in the sweep's row order; `sweep`:
+/// the sweep's [`Origin::id`]; `teachers`: how many teachers the whole sweep has).
+pub const HEADER: &str = "n,seed,iterations,wiring_correct,periods_to_1e-3,kappa,max_true_residual,min_false_residual,job,sweep,teachers";
 
-/// One CSV line (with its newline) for teacher `job`.
+/// The header sweeps wrote before rows named their sweep: read (to `--resume` such a file,
+/// which brings it up to date), never written.
+pub const LEGACY_HEADER: &str = "n,seed,iterations,wiring_correct,periods_to_1e-3,kappa,max_true_residual,min_false_residual,job";
+
+/// Which sweep a row belongs to: shards of one sweep share it, so `merge` and `--resume`
+/// can tell a part of another sweep (other options, other seed, other sizes).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Origin {
+    /// 16 hex digits: a hash of the options that shape the rows (α range, ε, step,
+    /// integration) and of every teacher's (n, seed) in row order.
+    pub id: String,
+    /// Teachers in the whole sweep (all shards).
+    pub teachers: usize,
+}
+
+impl Origin {
+    /// The origin of the sweep of `teachers` ((n, seed) in row order) run with `opts`'s α
+    /// range, ε, step and integration (its sizes, count and seed are those of `teachers`).
+    ///
+    /// ```
+    /// use mimic::sweep::{Origin, SweepOptions, teachers};
+    /// let opts = SweepOptions { sizes: vec![3, 5], count: 2, seed: 7,
+    ///     alpha_range: (0.1, 0.9), epsilon: 1e-4, dt: 0.1, progress: false,
+    ///     integration: wlc::Integration::Auto };
+    /// let a = Origin::of(&opts, &teachers(&opts));
+    /// let b = Origin::of(&SweepOptions { seed: 8, ..opts.clone() }, &teachers(&SweepOptions { seed: 8, ..opts }));
+    /// assert_eq!(a.teachers, 4);
+    /// assert_ne!(a.id, b.id);
+    /// ```
+    pub fn of(opts: &SweepOptions, teachers: &[(usize, u64)]) -> Self {
+        // FNV-1a over a canonical text: stable across platforms and versions.
+        let mut text = format!(
+            "alpha {:e} {:e} epsilon {:e} dt {:e} integration {}",
+            opts.alpha_range.0,
+            opts.alpha_range.1,
+            opts.epsilon,
+            opts.dt,
+            opts.integration.name()
+        );
+        for (n, seed) in teachers {
+            text.push_str(&format!(" {n}:{seed}"));
+        }
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+        Self {
+            id: format!("{h:016x}"),
+            teachers: teachers.len(),
+        }
+    }
+}
+
+/// One CSV line (with its newline) for teacher `job` of the sweep `origin`.
 ///
 /// ```
-/// let row = mimic::sweep::SweepRow { n: 3, seed: 17, iterations: Some(2), wiring_correct: true,
+/// use mimic::sweep::{Origin, SweepRow, parse_row, row_line};
+/// let row = SweepRow { n: 3, seed: 17, iterations: Some(2), wiring_correct: true,
 ///     periods_to_1e_3: None, kappa: Some(0.03), max_true_residual: 1e-10,
 ///     min_false_residual: 0.02 };
-/// let line = mimic::sweep::row_line(4, &row);
-/// assert_eq!(line, "3,17,2,1,NaN,0.03,1e-10,0.02,4\n");
-/// assert_eq!(mimic::sweep::parse_row(line.trim_end()).unwrap(), (4, row));
+/// let origin = Origin { id: "00ff00ff00ff00ff".into(), teachers: 8 };
+/// let line = row_line(4, &row, &origin);
+/// assert_eq!(line, "3,17,2,1,NaN,0.03,1e-10,0.02,4,00ff00ff00ff00ff,8\n");
+/// assert_eq!(parse_row(line.trim_end()).unwrap(), (4, row, Some(origin)));
 /// ```
-pub fn row_line(job: usize, r: &SweepRow) -> String {
+pub fn row_line(job: usize, r: &SweepRow, origin: &Origin) -> String {
     format!(
-        "{},{},{},{},{},{},{},{},{job}\n",
+        "{},{},{},{},{},{},{},{},{job},{},{}\n",
         r.n,
         r.seed,
         r.iterations.map_or("NaN".to_string(), |i| i.to_string()),
@@ -32,17 +88,24 @@ pub fn row_line(job: usize, r: &SweepRow) -> String {
         number(r.kappa.unwrap_or(f64::NAN)),
         number(r.max_true_residual),
         number(r.min_false_residual),
+        origin.id,
+        origin.teachers,
     )
 }
 
-/// A CSV line back into `(job, row)`; `Err` says which field is wrong.
+/// A CSV line back into `(job, row, origin)` (no origin on a line of the legacy layout);
+/// `Err` says which field is wrong or implausible.
 ///
 /// # Errors
-/// A line with another number of fields or a field that does not parse.
-pub fn parse_row(line: &str) -> std::result::Result<(usize, SweepRow), String> {
+/// A line with another number of fields, a field that does not parse, or a row no sweep can
+/// have made ([`plausible`]).
+pub fn parse_row(line: &str) -> std::result::Result<(usize, SweepRow, Option<Origin>), String> {
     let cells: Vec<&str> = line.split(',').collect();
-    if cells.len() != 9 {
-        return Err(format!("has {} fields, expected 9 ({HEADER})", cells.len()));
+    if cells.len() != 11 && cells.len() != 9 {
+        return Err(format!(
+            "has {} fields, expected 11 ({HEADER})",
+            cells.len()
+        ));
     }
     let whole = |k: usize, name: &str| -> std::result::Result<u64, String> {
         cells[k]
@@ -72,71 +135,200 @@ pub fn parse_row(line: &str) -> std::result::Result<(usize, SweepRow), String> {
         max_true_residual: real(6, "max_true_residual")?,
         min_false_residual: real(7, "min_false_residual")?,
     };
-    Ok((whole(8, "job")? as usize, row))
+    let job = whole(8, "job")? as usize;
+    let origin = match cells.len() {
+        11 => {
+            let id = cells[9];
+            if id.len() != 16 || !id.bytes().all(|b| b.is_ascii_hexdigit()) {
+                return Err(format!("sweep {id:?} is not 16 hex digits"));
+            }
+            let teachers = whole(10, "teachers")? as usize;
+            if job >= teachers {
+                return Err(format!(
+                    "job {job} is past the sweep's last teacher (it has {teachers})"
+                ));
+            }
+            Some(Origin {
+                id: id.to_string(),
+                teachers,
+            })
+        }
+        _ => None,
+    };
+    plausible(&row)?;
+    Ok((job, row, origin))
 }
 
-/// The rows of a sweep CSV, `(job, row)` in file order. A last line cut short (no newline: the
-/// process was killed while writing it) is left out and reported in the second value.
+/// Whether a row is one a sweep can make: a size `mimic sweep` allows, no more rewiring
+/// iterations than teachers have neurons, residuals ≥ 0 (the smallest rejected one is +inf
+/// when nothing was rejected), a finite period count and κ.
 ///
 /// # Errors
-/// A file that cannot be read, another header, or a line that does not parse (named by line).
-pub fn read_rows(path: &Path) -> Result<(Vec<(usize, SweepRow)>, bool)> {
-    let text = engine::input::read_text(path, engine::input::TABLE_BYTES).map_err(|e| {
-        MimicError::Flag {
-            flag: "--out",
-            message: e,
+/// The first field that no sweep can have written, and why.
+pub fn plausible(r: &SweepRow) -> std::result::Result<(), String> {
+    if !(3..=super::MAX_SIZE).contains(&r.n) {
+        return Err(format!(
+            "n = {} is not a size a sweep runs (3..={})",
+            r.n,
+            super::MAX_SIZE
+        ));
+    }
+    if let Some(i) = r.iterations
+        && i > r.n
+    {
+        return Err(format!(
+            "iterations = {i} is more than n = {}: the learner stops long before",
+            r.n
+        ));
+    }
+    let checks = [
+        ("max_true_residual", Some(r.max_true_residual), false),
+        ("min_false_residual", Some(r.min_false_residual), true),
+        ("periods_to_1e-3", r.periods_to_1e_3, false),
+    ];
+    for (name, v, may_be_infinite) in checks {
+        if let Some(v) = v
+            && !(v >= 0.0 && (v.is_finite() || may_be_infinite))
+        {
+            return Err(format!("{name} = {v} is not a number ≥ 0"));
         }
-    })?;
+    }
+    if let Some(k) = r.kappa
+        && !k.is_finite()
+    {
+        return Err(format!("kappa = {k} is not finite"));
+    }
+    Ok(())
+}
+
+/// A sweep CSV as read back.
+#[derive(Debug, Clone, Default)]
+pub struct SweepFile {
+    /// `(job, row)` in file order.
+    pub rows: Vec<(usize, SweepRow)>,
+    /// The sweep its rows belong to (`None`: no rows, or the legacy layout).
+    pub origin: Option<Origin>,
+    /// The last line was cut short (no newline: the process was killed while writing it)
+    /// and is left out.
+    pub cut: bool,
+}
+
+/// Read a sweep CSV: its header, rows that parse and are [`plausible`], all of one sweep.
+/// `flag` names the option the file came from, for messages.
+///
+/// # Errors
+/// A file that cannot be read, another header, a line that does not parse (named by line),
+/// or rows of two sweeps.
+pub fn read_rows(path: &Path, flag: &'static str) -> Result<SweepFile> {
+    let text = engine::input::read_text(path, engine::input::TABLE_BYTES)
+        .map_err(|e| MimicError::Flag { flag, message: e })?;
     let bad = |line: usize, what: String| MimicError::Flag {
-        flag: "--out",
+        flag,
         message: format!("{}:{line}: {what}", path.display()),
     };
     let mut lines = text.split_inclusive('\n');
-    match lines.next() {
-        Some(h) if h.trim_end() == HEADER => {}
+    let legacy = match lines.next().map(str::trim_end) {
+        Some(HEADER) => false,
+        Some(LEGACY_HEADER) => true,
         Some(h) => {
             return Err(bad(
                 1,
+                format!("the header {h:?} is not a sweep's: expected {HEADER:?}"),
+            ));
+        }
+        None => return Ok(SweepFile::default()),
+    };
+    let mut file = SweepFile::default();
+    for (k, line) in lines.enumerate() {
+        if !line.ends_with('\n') {
+            file.cut = true;
+            break;
+        }
+        let (job, row, origin) = parse_row(line.trim_end()).map_err(|e| bad(k + 2, e))?;
+        if legacy != origin.is_none() {
+            return Err(bad(
+                k + 2,
                 format!(
-                    "the header {:?} is not a sweep's: expected {HEADER:?}",
-                    h.trim_end()
+                    "has {} fields where the header has {}",
+                    if legacy { 11 } else { 9 },
+                    if legacy { 9 } else { 11 }
                 ),
             ));
         }
-        None => return Ok((Vec::new(), false)),
-    }
-    let mut rows = Vec::new();
-    let mut cut = false;
-    for (k, line) in lines.enumerate() {
-        if !line.ends_with('\n') {
-            cut = true;
-            break;
+        match (&file.origin, origin) {
+            (Some(first), Some(o)) if *first != o => {
+                return Err(bad(
+                    k + 2,
+                    format!(
+                        "belongs to sweep {} of {} teachers, the rows above to sweep {} of {}: two sweeps in one file",
+                        o.id, o.teachers, first.id, first.teachers
+                    ),
+                ));
+            }
+            (None, Some(o)) => file.origin = Some(o),
+            _ => {}
         }
-        rows.push(parse_row(line.trim_end()).map_err(|e| bad(k + 2, e))?);
+        file.rows.push((job, row));
     }
-    Ok((rows, cut))
+    Ok(file)
 }
 
-/// `mimic sweep merge`: the parts' rows in the sweep's row order, checked to be one sweep with
-/// no teacher twice and none missing in between.
+/// `mimic sweep merge`: the parts' rows in the sweep's row order, checked to be one sweep
+/// (one origin), with no teacher twice and none missing.
 ///
 /// # Errors
-/// A part that cannot be read, a teacher in two parts, a gap in the jobs.
+/// A part that cannot be read, is empty, cut short or of the legacy layout; parts of two
+/// sweeps; a teacher in two parts; a teacher in none.
 pub fn merge(parts: &[&Path]) -> Result<String> {
+    let part_err = |path: &Path, why: &str| MimicError::Flag {
+        flag: "PART",
+        message: format!("{}: {why}", path.display()),
+    };
     let mut all: Vec<(usize, SweepRow, usize)> = Vec::new();
+    let mut sweep: Option<(Origin, usize)> = None;
     for (p, path) in parts.iter().enumerate() {
-        let (rows, cut) = read_rows(path)?;
-        if cut {
-            return Err(MimicError::Flag {
-                flag: "PART",
-                message: format!(
-                    "{}: its last line is cut short (an interrupted shard): finish it with --resume first",
-                    path.display()
-                ),
-            });
+        let file = read_rows(path, "PART")?;
+        if file.cut {
+            return Err(part_err(
+                path,
+                "its last line is cut short (an interrupted shard): finish it with --resume first",
+            ));
         }
-        all.extend(rows.into_iter().map(|(j, r)| (j, r, p)));
+        let Some(origin) = file.origin else {
+            return Err(part_err(
+                path,
+                if file.rows.is_empty() {
+                    "has no rows: a shard that never ran; run it (with --resume) first"
+                } else {
+                    "was written before rows named their sweep, so it cannot be checked to be a part of this one: bring it up to date with the command that made it plus --resume"
+                },
+            ));
+        };
+        match &sweep {
+            Some((first, q)) if *first != origin => {
+                return Err(part_err(
+                    path,
+                    &format!(
+                        "is a part of sweep {} of {} teachers, {} of sweep {} of {}: they were made with other options (--n, --count, --seed, --alpha-*, --epsilon, --dt or --integration)",
+                        origin.id,
+                        origin.teachers,
+                        parts[*q].display(),
+                        first.id,
+                        first.teachers
+                    ),
+                ));
+            }
+            None => sweep = Some((origin, p)),
+            _ => {}
+        }
+        all.extend(file.rows.into_iter().map(|(j, r)| (j, r, p)));
     }
+    let Some((origin, _)) = sweep else {
+        return Err(MimicError::Flag {
+            flag: "PART",
+            message: "no parts given".into(),
+        });
+    };
     all.sort_by_key(|r| r.0);
     for w in all.windows(2) {
         if w[0].0 == w[1].0 {
@@ -151,18 +343,24 @@ pub fn merge(parts: &[&Path]) -> Result<String> {
             });
         }
     }
-    if let Some(gap) = all.iter().enumerate().find(|(k, r)| r.0 != *k) {
+    let missing = all
+        .iter()
+        .enumerate()
+        .find(|(k, r)| r.0 != *k)
+        .map(|(k, _)| k)
+        .or((all.len() < origin.teachers).then_some(all.len()));
+    if let Some(gap) = missing {
         return Err(MimicError::Flag {
             flag: "PART",
             message: format!(
-                "teacher {} is in no part (the next is {}): a shard is missing or unfinished",
-                gap.0, gap.1.0
+                "teacher {gap} of the sweep's {} is in no part: a shard is missing or unfinished",
+                origin.teachers
             ),
         });
     }
     let mut out = format!("{HEADER}\n");
     for (job, row, _) in &all {
-        out.push_str(&row_line(*job, row));
+        out.push_str(&row_line(*job, row, &origin));
     }
     Ok(out)
 }

@@ -153,10 +153,35 @@ impl<'a> Source<'a> {
             .find(|(k, _)| *k == base)
             .map(|(_, h)| format!(" ({h})"))
             .unwrap_or_default();
-        let message = if let Some(rest) = raw.strip_prefix("invalid type: ") {
+        // What the value looks like in the text: a date-time and an array of tables reach
+        // serde as tables.
+        let written = e.span().and_then(|s| self.text.get(s)).unwrap_or("").trim();
+        let datetime = written.len() >= 8
+            && written.as_bytes()[0].is_ascii_digit()
+            && written
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-:.+ ".contains(c))
+            && (written.contains(':') || written.matches('-').count() >= 2);
+        let line = self.text[offset.min(self.text.len())..]
+            .lines()
+            .next()
+            .unwrap_or("")
+            .trim_start();
+        let message = if line.starts_with("[[") {
+            let table = key.split('[').next().unwrap_or(&key).to_string();
+            key.clone_from(&table);
+            format!(
+                "[[{table}]] is an array of tables; {table} is one table: write [{table}] (once){hint}"
+            )
+        } else if let Some(rest) = raw.strip_prefix("invalid type: ") {
             match rest.split_once(", expected ") {
                 Some((got, want)) => {
-                    format!("expected {}{hint}, got {}", expected(want), found(got))
+                    let got = if datetime && found(got) == "a table" {
+                        format!("the date-time {written}")
+                    } else {
+                        found(got)
+                    };
+                    format!("expected {}{hint}, got {got}", expected(want))
                 }
                 None => raw.to_string(),
             }
@@ -311,7 +336,8 @@ fn key_by_text(text: &str, offset: usize) -> Option<String> {
         .map_or(0, |i| i + 1);
     let line = text[start..].lines().next()?;
     if line.trim_start().starts_with('[') {
-        return Some(line.trim().to_string()); // a table header given twice
+        // A table header given twice (its comment left out).
+        return Some(line.split('#').next().unwrap_or("").trim().to_string());
     }
     let name = line.split('=').next()?.trim();
     if name.is_empty() {
@@ -327,6 +353,47 @@ fn key_by_text(text: &str, offset: usize) -> Option<String> {
         Some(h) if !h.is_empty() => format!("{h}.{name}"),
         _ => name.to_string(),
     })
+}
+
+/// Where the value of a dotted key (`network.epsilon`, `teacher.durations_s`) is written in a
+/// TOML text: the byte offset of its value, found by its table header and key; `None` for a
+/// key not written (a default) or in an array of tables.
+///
+/// ```
+/// let text = "[network]\nepsilon = 0.1\n[teacher]\norder = [1, 3, 2]\n";
+/// let at = engine::config::offset_of_key(text, "teacher.order").unwrap();
+/// assert!(text[at..].starts_with("[1, 3, 2]"));
+/// assert_eq!(engine::config::offset_of_key(text, "run.periods"), None);
+/// ```
+pub fn offset_of_key(text: &str, dotted: &str) -> Option<usize> {
+    let (table, name) = dotted.rsplit_once('.').unwrap_or(("", dotted));
+    let mut current = String::new();
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let start = offset;
+        offset += line.len();
+        let body = line.split('#').next().unwrap_or("").trim();
+        if body.starts_with("[[") {
+            current = String::from("\u{0}"); // an array of tables: not searched
+            continue;
+        }
+        if let Some(h) = body.strip_prefix('[') {
+            current = h.trim_end_matches(']').trim().to_string();
+            continue;
+        }
+        let Some((key, _)) = body.split_once('=') else {
+            continue;
+        };
+        let key = key.trim().trim_matches('"');
+        let here = (current == table && key == name)
+            || (current.is_empty() && !table.is_empty() && key == dotted);
+        if here {
+            let eq = line.find('=')?;
+            let value = line[eq + 1..].len() - line[eq + 1..].trim_start().len();
+            return Some(start + eq + 1 + value);
+        }
+    }
+    None
 }
 
 /// serde's name of an expected type, in words.

@@ -64,12 +64,11 @@ impl OutputDir {
     /// [`WriteError`].
     pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
         let path = self.root.join(name);
-        let tmp = self.root.join(format!(".{name}.tmp"));
         let fail = |source| WriteError {
             path: path.clone(),
             source,
         };
-        let mut file = std::fs::File::create(&tmp).map_err(fail)?;
+        let (tmp, mut file) = fresh_temp(&self.root, name).map_err(fail)?;
         file.write_all(bytes).map_err(fail)?;
         file.sync_all().map_err(fail)?;
         drop(file);
@@ -129,6 +128,28 @@ pub struct CsvWriter {
     line: String,
 }
 
+/// A temporary file beside `name` that did not exist before (`.{name}.tmp-{pid}`, with a
+/// counter when that is taken): two writers, or a user's file of that name, never collide.
+fn fresh_temp(root: &Path, name: &str) -> std::io::Result<(PathBuf, std::fs::File)> {
+    let pid = std::process::id();
+    for k in 0..1000u32 {
+        let tmp = root.join(match k {
+            0 => format!(".{name}.tmp-{pid}"),
+            _ => format!(".{name}.tmp-{pid}-{k}"),
+        });
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+        {
+            Ok(file) => return Ok((tmp, file)),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+            Err(e) => return Err(e),
+        }
+    }
+    Err(std::io::Error::other("no free name for a temporary file"))
+}
+
 impl CsvWriter {
     /// Start `name` in `dir` with its header row.
     ///
@@ -136,8 +157,7 @@ impl CsvWriter {
     /// [`WriteError`] when the file cannot be created.
     pub fn create(dir: &OutputDir, name: &str, header: &[String]) -> Result<Self> {
         let path = dir.root.join(name);
-        let tmp = dir.root.join(format!(".{name}.tmp"));
-        let file = std::fs::File::create(&tmp).map_err(|source| WriteError {
+        let (tmp, file) = fresh_temp(&dir.root, name).map_err(|source| WriteError {
             path: path.clone(),
             source,
         })?;

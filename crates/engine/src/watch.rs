@@ -38,28 +38,8 @@ pub struct WatchOptions {
     pub stop: StopFlag,
 }
 
-/// A flag that stops a watch at its next sample once raised; two are equal when they are the
-/// same flag.
-///
-/// ```
-/// use engine::watch::StopFlag;
-/// use std::sync::{Arc, atomic::AtomicBool};
-/// let flag = Arc::new(AtomicBool::new(false));
-/// assert_eq!(StopFlag(Some(flag.clone())), StopFlag(Some(flag)));
-/// assert_ne!(StopFlag(Some(Arc::new(AtomicBool::new(false)))), StopFlag::default());
-/// ```
-#[derive(Debug, Clone, Default)]
-pub struct StopFlag(pub Option<std::sync::Arc<std::sync::atomic::AtomicBool>>);
-
-impl PartialEq for StopFlag {
-    fn eq(&self, other: &Self) -> bool {
-        match (&self.0, &other.0) {
-            (None, None) => true,
-            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
-            _ => false,
-        }
-    }
-}
+/// The flag that stops a watch at its next sample once raised ([`wlc::StopFlag`]).
+pub use wlc::StopFlag;
 
 impl Default for WatchOptions {
     fn default() -> Self {

@@ -230,11 +230,20 @@ fn sweep_teacher<'py>(
     row_dict(py, &row)
 }
 
-/// The CSV text `mimic sweep --out` writes for these rows (byte for byte).
+/// The CSV text `mimic sweep --out` writes for these rows (byte for byte), the rows of a
+/// whole sweep in row order made with these α range, ε and step.
 #[pyfunction]
-fn sweep_csv(rows: Vec<Bound<'_, PyDict>>) -> PyResult<String> {
+#[pyo3(signature = (rows, alpha_min = 0.1, alpha_max = 0.9, epsilon = 1e-4, dt = 0.1))]
+fn sweep_csv(
+    rows: Vec<Bound<'_, PyDict>>,
+    alpha_min: f64,
+    alpha_max: f64,
+    epsilon: f64,
+    dt: f64,
+) -> PyResult<String> {
     let rows = rows.iter().map(row_of).collect::<PyResult<Vec<_>>>()?;
-    Ok(app::sweep::rows_csv(&rows))
+    let opts = sweep_options(Vec::new(), 0, 0, alpha_min, alpha_max, epsilon, dt);
+    Ok(app::sweep::rows_csv(&opts, &rows))
 }
 
 /// Add this file's functions and classes to the module.

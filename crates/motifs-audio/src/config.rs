@@ -16,6 +16,14 @@ use engine::config::{BackendTable, Result, Source};
 use serde::Deserialize;
 use toml::Spanned;
 
+/// The lowest pitch a tone or vowel may have: the bottom of human hearing. Below it a tone is
+/// felt, not heard, and no sound card or ear resolves its period within a motif.
+pub const LOWEST_AUDIBLE_HZ: f64 = 20.0;
+
+/// A clip whose loudest sample is at most this (−80 dBFS: a few steps of 16-bit audio) is
+/// silence.
+pub const SILENT_PEAK: f64 = 1e-4;
+
 /// The validated sound backend.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AudioConfig {
@@ -187,14 +195,14 @@ fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Res
         match v {
             Some(x) => {
                 let val = *x.get_ref();
-                if val > 0.0 && val < nyquist {
+                if (LOWEST_AUDIBLE_HZ..nyquist).contains(&val) {
                     Ok(val)
                 } else {
                     src.error(
                         x.span(),
                         format!("{key}.{name}"),
                         format!(
-                            "{val} is out of range: allowed 0 < Hz < {nyquist} (half the sample rate)"
+                            "{val} is out of range: allowed {LOWEST_AUDIBLE_HZ} ≤ Hz < {nyquist} (audible, and below half the sample rate)"
                         ),
                     )
                 }
@@ -362,6 +370,19 @@ fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Res
                         samples.len(),
                         audio.sample_rate,
                         if samples.iter().any(|v| !v.is_finite()) { ", some not finite" } else { "" }
+                    ),
+                );
+            }
+            let peak = samples.iter().fold(0.0f32, |m, v| m.max(v.abs()));
+            if f64::from(peak) <= SILENT_PEAK {
+                return src.error(
+                    p.span(),
+                    format!("{key}.path"),
+                    format!(
+                        "{}: is silent (peak {:.1} dBFS, at most {} dBFS): a motif no one can hear cannot be told from the others; allowed a clip that sounds",
+                        p.get_ref(),
+                        20.0 * f64::from(peak).max(1e-12).log10(),
+                        20.0 * SILENT_PEAK.log10()
                     ),
                 );
             }

@@ -236,6 +236,21 @@ impl RobotConfig {
             height: h,
             body_radius,
         });
+        if walls.is_some() && 2.0 * body_radius >= w.min(h) {
+            let span = b
+                .platform
+                .as_ref()
+                .and_then(|p| p.body_radius_m.as_ref())
+                .map_or(raw.span(), Spanned::span);
+            return src.error(
+                span,
+                "backend.platform.body_radius_m",
+                format!(
+                    "{body_radius} m does not fit the {w} × {h} m arena between its walls: allowed a radius < {} m (half the shorter side), or a larger backend.arena_m, or walls = false",
+                    w.min(h) / 2.0
+                ),
+            );
+        }
         if let Some(walls) = &walls {
             for (key, pose, v) in [
                 ("backend.start", &start, &b.start),
@@ -262,8 +277,8 @@ impl RobotConfig {
             "backend.camera_rate_hz",
             &b.camera_rate_hz,
             10.0,
-            |v| v > 0.0 && v <= 1e3,
-            "0 < rate ≤ 1000 Hz",
+            |v| (0.1..=1e3).contains(&v),
+            "0.1 ≤ rate ≤ 1000 Hz",
         )?;
         let camera_noise_m = src.scalar(
             "backend.camera_noise_m",
@@ -285,8 +300,8 @@ impl RobotConfig {
                 "backend.control_rate_hz",
                 &b.control_rate_hz,
                 50.0,
-                |v| v > 0.0 && v <= 1e4,
-                "0 < rate ≤ 10000 Hz",
+                |v| (1.0..=1e4).contains(&v),
+                "1 ≤ rate ≤ 10000 Hz (below 1 Hz a wheel command lasts longer than most motifs)",
             )?,
             wheel_noise_mps: src.scalar(
                 "backend.wheel_noise_mps",

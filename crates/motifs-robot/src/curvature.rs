@@ -153,7 +153,7 @@ pub fn distance(teacher: &[f64], learner: &[f64], window: usize) -> Vec<(usize, 
     let mut acc = vec![f64::NAN; n + 1];
     for e in (n - 1)..m {
         let start = e + 1 - n;
-        let epoch = start % n == 0;
+        let epoch = start.is_multiple_of(n);
         for (k, a) in acc.iter_mut().enumerate() {
             if start < k {
                 continue; // the learner's path does not reach back this far yet

@@ -189,6 +189,7 @@ pub fn recognise(file: &Path, cfg: &RobotConfig) -> Result<HeardRecording, Strin
         ));
     }
     let (speed, turn) = motion(&pts, h, &Smoother::cubic(half));
+    plausible_speed(&speed, &classes).map_err(|m| format!("{name}: {m}"))?;
     let spread = spreads(&speed, &turn, &classes);
     let ll = |k: usize, c: usize| -> f64 {
         let (v, w) = (classes[c].0, classes[c].1);
@@ -552,6 +553,35 @@ fn class_name(c: &LookAlike) -> String {
         w if w > 0.0 => format!("left, r = {:.3} m", c.0 / w),
         w => format!("right, r = {:.3} m", c.0 / -w),
     }
+}
+
+/// How far a path's typical speed may be from its motif table's speeds (either way) before it
+/// cannot be these motifs: wheel noise and blends move the median by percents, a wrong unit
+/// (cm for m, ms for s) by a factor of 100 or more.
+const SPEED_FACTOR: f64 = 3.0;
+
+/// The path's median speed lies within [`SPEED_FACTOR`] of its table's speeds (the slowest
+/// class's bound skipped when a class turns in place).
+fn plausible_speed(speed: &[f64], classes: &[LookAlike]) -> Result<(), String> {
+    let mut sorted: Vec<f64> = speed.iter().copied().filter(|v| v.is_finite()).collect();
+    if sorted.is_empty() {
+        return Ok(());
+    }
+    sorted.sort_by(f64::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    let fastest = classes.iter().map(|c| c.0.abs()).fold(0.0, f64::max);
+    let slowest = classes
+        .iter()
+        .map(|c| c.0.abs())
+        .fold(f64::INFINITY, f64::min);
+    let too_fast = median > SPEED_FACTOR * fastest;
+    let too_slow = slowest > 0.0 && median < slowest / SPEED_FACTOR;
+    if too_fast || too_slow {
+        return Err(format!(
+            "the path moves at a median {median:.4} m/s and the motif table's motifs at {slowest}–{fastest} m/s: it cannot be these motifs (a path in another unit of length or time, or the config of another robot); allowed a median within {SPEED_FACTOR}× of the table's speeds"
+        ));
+    }
+    Ok(())
 }
 
 /// Speed and turn rate at every sample.

@@ -174,6 +174,7 @@ fn find_root(g: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 /// | `tolerances` | [`Tolerances::default`] | integrator settings |
 /// | `x0` | `None` | initial state; default [`initial_state`] |
 /// | `integration` | `Full` | how a [`Network`] is integrated ([`Integration`]) |
+/// | `stop` | none | raised, the measurement stops at its next step ([`WlcError::Interrupted`]) |
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeasureOptions {
     /// Full cycles discarded as start-up transient.
@@ -186,6 +187,8 @@ pub struct MeasureOptions {
     pub x0: Option<Vec<f64>>,
     /// Full or active-set integration ([`Integration`]); for a [`Network`] only.
     pub integration: Integration,
+    /// Checked at every step: raised, the measurement stops with [`WlcError::Interrupted`].
+    pub stop: crate::StopFlag,
 }
 
 impl Default for MeasureOptions {
@@ -196,6 +199,7 @@ impl Default for MeasureOptions {
             tolerances: Tolerances::default(),
             x0: None,
             integration: Integration::Full,
+            stop: crate::StopFlag::default(),
         }
     }
 }
@@ -289,6 +293,9 @@ fn measure_on<T: Trajectory>(
     let needed = opts.transient_cycles + 3;
     while boundaries.len() < needed {
         let before = switches.len();
+        if opts.stop.raised() {
+            return Err(WlcError::Interrupted { t: solver.t() });
+        }
         step(solver)?;
         tracker.scan(solver, &mut switches);
         for (idx, s) in switches.iter().enumerate().skip(before) {

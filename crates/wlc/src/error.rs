@@ -90,6 +90,14 @@ pub enum WlcError {
         /// The neuron that stayed the winner (1-based).
         winner: usize,
     },
+    /// Stopped by its [`crate::StopFlag`] (Ctrl-C) before it was done.
+    #[error(
+        "interrupted (Ctrl-C or SIGTERM) at t = {t:.1} model time units of the integration, before it was done"
+    )]
+    Interrupted {
+        /// How far the integration had come.
+        t: f64,
+    },
     /// The integrator could not meet its tolerance.
     #[error(
         "step size underflow at t = {t} (h = {h:e}): the system is too stiff for the tolerances"

@@ -38,6 +38,7 @@ pub mod motifs;
 pub mod network;
 pub mod pathway;
 mod simd;
+pub mod stop;
 
 pub use calibrate::{CalibrateOptions, Calibration, calibrate};
 pub use durations::{
@@ -52,3 +53,4 @@ pub use integrate::{
 pub use motifs::{ActivityTrace, DynMotifs, Motifs, ReadActivity, WinnerLog, check_backend};
 pub use network::{Couplings, DenseNetwork, LogSystem, Network};
 pub use pathway::Pathway;
+pub use stop::StopFlag;
