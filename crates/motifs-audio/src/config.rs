@@ -356,11 +356,9 @@ fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Res
                 Ok(a) => a,
                 Err(e) => return src.error(p.span(), format!("{key}.path"), e.to_string()),
             };
-            let samples = audio.to_mono();
-            if samples.is_empty()
-                || audio.sample_rate == 0
-                || samples.iter().any(|v| !v.is_finite())
-            {
+            let rate = audio.sample_rate;
+            let samples = audio.into_mono();
+            if samples.is_empty() || rate == 0 || samples.iter().any(|v| !v.is_finite()) {
                 return src.error(
                     p.span(),
                     format!("{key}.path"),
@@ -368,7 +366,7 @@ fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Res
                         "{}: cannot sound: {} samples at {} Hz{}: allowed a clip with samples, a rate > 0 and finite values",
                         p.get_ref(),
                         samples.len(),
-                        audio.sample_rate,
+                        rate,
                         if samples.iter().any(|v| !v.is_finite()) { ", some not finite" } else { "" }
                     ),
                 );
@@ -396,7 +394,7 @@ fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Res
             }
             Sound::Clip {
                 samples,
-                sample_rate: audio.sample_rate as f64,
+                sample_rate: rate as f64,
                 looped: stretch_s.is_none(),
                 stretch_s: stretch_s.unwrap_or(1.0),
             }

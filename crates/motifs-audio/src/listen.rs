@@ -253,11 +253,14 @@ impl wlc::ReadActivity for Listener {
     type Behaviour = crate::wav::Audio;
 
     fn read_activity(&self, audio: &crate::wav::Audio) -> wlc::Result<ActivityTrace> {
-        activity(&audio.to_mono(), audio.sample_rate as f64, &self.sounds).map_err(|e| {
-            wlc::WlcError::Unreadable {
-                what: "a recording",
-                why: e.to_string(),
-            }
+        activity(
+            &audio.mono_samples(),
+            audio.sample_rate as f64,
+            &self.sounds,
+        )
+        .map_err(|e| wlc::WlcError::Unreadable {
+            what: "a recording",
+            why: e.to_string(),
         })
     }
 }

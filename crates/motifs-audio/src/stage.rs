@@ -88,8 +88,9 @@ fn listen_by_templates(
 ) -> Result<HeardRecording, String> {
     let n = cfg.sounds.len();
     let at = |why: String| format!("{}: {why}", file.display());
-    let segs = crate::templates::recognise(&wav.to_mono(), wav.sample_rate as f64, &cfg.sounds)
-        .map_err(at)?;
+    let segs =
+        crate::templates::recognise(&wav.mono_samples(), wav.sample_rate as f64, &cfg.sounds)
+            .map_err(at)?;
     if let Some(m) = (0..n).find(|&m| !segs.iter().any(|s| s.motif == m)) {
         return Err(at(format!(
             "motif {} is never found in it (its template matches no stretch of the recording): a recording must show every motif",
@@ -178,7 +179,7 @@ fn seen_picture(wav: &crate::wav::Audio, segs: &[Segment], n: usize) -> String {
     spectrogram_svg(
         &[(
             "The recording, with the motifs found in it",
-            &wav.to_mono(),
+            &wav.mono_samples(),
             segs,
         )],
         wav.sample_rate as f64,
@@ -251,7 +252,7 @@ fn unheard_sound(
     trace: &wlc::ActivityTrace,
     n: usize,
 ) -> Result<(), String> {
-    let mono = wav.to_mono();
+    let mono = wav.mono_samples();
     let rate = wav.sample_rate as f64;
     let (len, hop) = (
         (crate::listen::FRAME_S * rate).round() as usize,

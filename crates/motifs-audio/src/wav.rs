@@ -51,8 +51,13 @@ pub enum WavError {
     },
 }
 
-/// The largest recording or clip read: 2 GiB.
+/// The largest recording or clip file read: 2 GiB.
 pub const MAX_FILE_BYTES: u64 = 2 << 30;
+
+/// The most frames a recording or clip may hold: 2²⁸, about 1 h 41 min at 44.1 kHz. Read
+/// mixed to mono, they take at most 1 GiB of f32 samples (2 GiB while the listener copies them),
+/// whatever the file's own encoding.
+pub const MAX_FRAMES: u64 = 1 << 28;
 
 /// Sample format of a written file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -91,6 +96,34 @@ impl Audio {
             .chunks(c)
             .map(|f| f.iter().sum::<f32>() / c as f32)
             .collect()
+    }
+
+    /// The samples as mono: borrowed when there is one channel, mixed down otherwise.
+    ///
+    /// ```
+    /// let a = motifs_audio::wav::Audio::mono(8000, vec![0.5, -0.5]);
+    /// assert!(matches!(a.mono_samples(), std::borrow::Cow::Borrowed(_)));
+    /// ```
+    pub fn mono_samples(&self) -> std::borrow::Cow<'_, [f32]> {
+        if self.channels <= 1 {
+            std::borrow::Cow::Borrowed(&self.samples)
+        } else {
+            std::borrow::Cow::Owned(self.to_mono())
+        }
+    }
+
+    /// The channels mixed down to mono, without a copy when there is one channel.
+    ///
+    /// ```
+    /// let a = motifs_audio::wav::Audio::mono(8000, vec![0.5, -0.5]);
+    /// assert_eq!(a.into_mono(), vec![0.5, -0.5]);
+    /// ```
+    pub fn into_mono(self) -> Vec<f32> {
+        if self.channels <= 1 {
+            self.samples
+        } else {
+            self.to_mono()
+        }
     }
 
     /// Duration, s.
@@ -190,10 +223,13 @@ pub fn decode(bytes: &[u8], name: &str) -> Result<Audio, WavError> {
     })
 }
 
-/// Read an audio file: WAV (hound), else FLAC, Ogg/Vorbis or MP3 (symphonia).
+/// Read an audio file: WAV (hound), else FLAC, Ogg/Vorbis or MP3 (symphonia). A 16-bit or float
+/// WAV streams from the file mixed to mono (the samples the listener and the clips use), its
+/// length checked against [`MAX_FRAMES`] from its header before a sample is read.
 ///
 /// # Errors
-/// As [`decode`] and [`crate::decode::decode`], or the file cannot be read.
+/// As [`decode`] and [`crate::decode::decode`], the file cannot be read, or it is longer than
+/// [`MAX_FRAMES`].
 pub fn read(path: &Path) -> Result<Audio, WavError> {
     let name = path.display().to_string();
     // A FIFO would block for ever, a device would stream without end: look before reading.
@@ -216,11 +252,14 @@ pub fn read(path: &Path) -> Result<Audio, WavError> {
         }
         _ => {}
     }
+    if let Some(audio) = read_wav_streaming(path, &name)? {
+        return Ok(audio);
+    }
     let bytes = std::fs::read(path).map_err(|e| WavError::Read {
         path: name.clone(),
         source: hound::Error::IoError(e),
     })?;
-    match decode(&bytes, &name) {
+    let audio = match decode(&bytes, &name) {
         // Not RIFF/WAVE, or a WAV encoding hound does not read (24-bit, 8-bit, …): symphonia.
         Err(WavError::Read { .. } | WavError::Unsupported { .. })
             if !looks_like_16_or_32_bit_wav(&bytes) =>
@@ -228,7 +267,98 @@ pub fn read(path: &Path) -> Result<Audio, WavError> {
             crate::decode::decode(&bytes, &name)
         }
         other => other,
+    }?;
+    let frames = audio.samples.len() as u64 / u64::from(audio.channels.max(1));
+    if frames > MAX_FRAMES {
+        return Err(too_long(&name, frames, audio.sample_rate));
     }
+    Ok(audio)
+}
+
+fn too_long(name: &str, frames: u64, rate: u32) -> WavError {
+    WavError::NotAFile {
+        path: name.into(),
+        why: format!(
+            "holds {frames} frames ({:.0} s at {rate} Hz): allowed at most {MAX_FRAMES} (about 1 h 41 min at 44.1 kHz): cut it into takes",
+            frames as f64 / f64::from(rate.max(1))
+        ),
+    }
+}
+
+/// A 16-bit or float WAV read from the file as it streams, mixed to mono as it comes, its length
+/// checked from the header before a sample is read: memory is 4 bytes per frame, never the
+/// file and its samples at once. `None`: not a WAV hound reads (another container or encoding).
+fn read_wav_streaming(path: &Path, name: &str) -> Result<Option<Audio>, WavError> {
+    let io = |e: std::io::Error| WavError::Read {
+        path: name.into(),
+        source: hound::Error::IoError(e),
+    };
+    let mut head = [0u8; 36];
+    {
+        use std::io::Read;
+        let mut f = std::fs::File::open(path).map_err(io)?;
+        let mut got = 0;
+        while got < head.len() {
+            match f.read(&mut head[got..]).map_err(io)? {
+                0 => break,
+                k => got += k,
+            }
+        }
+        if got < head.len() || !looks_like_16_or_32_bit_wav(&head) {
+            return Ok(None);
+        }
+    }
+    let file = std::io::BufReader::new(std::fs::File::open(path).map_err(io)?);
+    let read_err = |source| WavError::Read {
+        path: name.into(),
+        source,
+    };
+    let reader = hound::WavReader::new(file).map_err(read_err)?;
+    let spec = reader.spec();
+    if !(1..=2).contains(&spec.channels) {
+        return Err(WavError::Unsupported {
+            path: name.into(),
+            format: format!(
+                "{} channels, {}-bit {:?}",
+                spec.channels, spec.bits_per_sample, spec.sample_format
+            ),
+        });
+    }
+    let frames = u64::from(reader.duration());
+    if frames > MAX_FRAMES {
+        return Err(too_long(name, frames, spec.sample_rate));
+    }
+    let channels = usize::from(spec.channels);
+    let mut mono = Vec::with_capacity(frames as usize);
+    let mut frame = 0.0f32;
+    let mut k = 0;
+    let mut push = |v: f32| {
+        frame += v;
+        k += 1;
+        if k == channels {
+            mono.push(frame / channels as f32);
+            frame = 0.0;
+            k = 0;
+        }
+    };
+    match (spec.sample_format, spec.bits_per_sample) {
+        (hound::SampleFormat::Int, 16) => {
+            for s in reader.into_samples::<i16>() {
+                push(f32::from(s.map_err(read_err)?) / 32768.0);
+            }
+        }
+        (hound::SampleFormat::Float, 32) => {
+            for s in reader.into_samples::<f32>() {
+                push(s.map_err(read_err)?);
+            }
+        }
+        _ => return Ok(None),
+    }
+    Ok(Some(Audio {
+        sample_rate: spec.sample_rate,
+        channels: 1,
+        samples: mono,
+    }))
 }
 
 /// Whether hound's refusal is final: a RIFF/WAVE file whose format hound reads would have
