@@ -128,38 +128,3 @@ fn room(ms: i32) -> bool {
 fn room(_: i32) -> bool {
     true
 }
-
-/// Whether standard output was closed when the program started (`mimic drive >&-`): the Rust
-/// runtime then opens `/dev/null` there for reading and writing, which no shell redirection
-/// does (`> /dev/null` opens it write-only), so writes would succeed into nothing.
-///
-/// ```
-/// // Under `cargo test`, standard output is a pipe or a terminal, never a closed descriptor.
-/// assert!(!mimic::console::stdout_was_closed());
-/// ```
-pub fn stdout_was_closed() -> bool {
-    #[cfg(unix)]
-    {
-        use std::os::fd::AsFd;
-        use std::os::unix::fs::{FileTypeExt, MetadataExt};
-        // SAFETY: F_GETFL on a descriptor only reads its flags.
-        let flags = unsafe { libc::fcntl(libc::STDOUT_FILENO, libc::F_GETFL) };
-        if flags < 0 || flags & libc::O_ACCMODE != libc::O_RDWR {
-            return false;
-        }
-        let Ok(fd) = std::io::stdout().as_fd().try_clone_to_owned() else {
-            return false;
-        };
-        let (Ok(out), Ok(null)) = (
-            std::fs::File::from(fd).metadata(),
-            std::fs::metadata("/dev/null"),
-        ) else {
-            return false;
-        };
-        out.file_type().is_char_device() && out.rdev() == null.rdev()
-    }
-    #[cfg(not(unix))]
-    {
-        false
-    }
-}

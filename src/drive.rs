@@ -72,12 +72,6 @@ pub fn drive_command(opts: &DriveOptions, registry: &Registry) -> Result<()> {
             });
         }
     };
-    if crate::console::stdout_was_closed() {
-        return Err(MimicError::Flag {
-            flag: "drive",
-            message: "standard output is closed (>&-): no one would read the commands; pipe them to a reader, or > /dev/null to drive for nothing".into(),
-        });
-    }
     // Ctrl-C and SIGTERM stop the command at its next step; what ran is written.
     let stop = crate::interrupt::install();
     // What `mimic run` would refuse (a time scale of 5e-324 s, a period no sample resolves),

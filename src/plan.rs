@@ -31,7 +31,12 @@ pub fn plan(cfg: &Config, allow_large: bool) -> Result<Plan> {
     } else {
         cfg.prepare()?
     };
-    let teacher = Teacher::from_config(cfg, &prepared.teacher)?;
+    let teacher = Teacher::from_config(cfg, &prepared.teacher).map_err(|e| match e {
+        MimicError::Network(wlc::WlcError::Interrupted { .. }) => MimicError::InterruptedBefore {
+            step: "planning the run (measuring the teacher's rhythm)",
+        },
+        other => other,
+    })?;
     let period_s = teacher.period_s();
     let infeasible = |key: &'static str, message: String| cfg.infeasible(key, message);
     if !(period_s.is_finite() && period_s > 0.0) {
@@ -120,7 +125,7 @@ pub fn plan(cfg: &Config, allow_large: bool) -> Result<Plan> {
 fn seen(cfg: &Config, allow_large: bool) -> Result<Prepared> {
     let backend = cfg.backend.as_ref().map(|b| &b.backend);
     let file = backend.and_then(|b| b.seen_behaviour());
-    let (Some(backend), Some(file)) = (backend, file) else {
+    let (Some(_), Some(file)) = (backend, file) else {
         return Err(cfg.infeasible(
             "learner.observe",
             "the backend shows no behaviour to watch".into(),
@@ -159,8 +164,7 @@ fn seen(cfg: &Config, allow_large: bool) -> Result<Prepared> {
         });
     }
     let heard = rendered.and_then(|_| {
-        backend
-            .read_recording(&dir.join(file))
+        read_stopping(cfg, &dir.join(file))?
             .unwrap_or_else(|| Err("the backend cannot read what it shows".into()))
             .map_err(|message| {
                 cfg.infeasible(
@@ -173,6 +177,41 @@ fn seen(cfg: &Config, allow_large: bool) -> Result<Prepared> {
     let mut heard = heard?;
     heard.file = std::path::PathBuf::from(format!("{file} (the simulated teacher, as seen)"));
     Prepared::of_heard(heard).map_err(|message| cfg.infeasible("learner.observe", message))
+}
+
+/// The backend's reading of what it showed, on a thread of its own so that Ctrl-C ends the
+/// wait at once (a long take's recognition does not look at the flag).
+fn read_stopping(
+    cfg: &Config,
+    file: &std::path::Path,
+) -> Result<Option<std::result::Result<engine::plugin::HeardRecording, String>>> {
+    let owned = cfg.clone();
+    let file = file.to_path_buf();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let heard = owned
+            .backend
+            .as_ref()
+            .and_then(|b| b.backend.read_recording(&file));
+        let _ = tx.send(heard);
+    });
+    let stop = crate::interrupt::installed();
+    loop {
+        match rx.recv_timeout(std::time::Duration::from_millis(50)) {
+            Ok(heard) => return Ok(heard),
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) if stop.raised() => {
+                return Err(MimicError::InterruptedBefore {
+                    step: "reading the teacher's behaviour for the learner to watch (learner.observe = \"behaviour\")",
+                });
+            }
+            Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+            Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                return Ok(Some(
+                    Err("the backend stopped reading what it shows".into()),
+                ));
+            }
+        }
+    }
 }
 
 /// The name of a pre-render's folder in the temp directory: `mimic-seen-{pid}-{nanos}`.

@@ -44,34 +44,56 @@ def wav(name, rate, bits, frames, value=0.3):
     return write(name, header + bytes(data), "wb")
 
 
+def descendants(pid):
+    """Every process below `pid` (Linux /proc)."""
+    out = []
+    try:
+        for task in os.listdir(f"/proc/{pid}/task"):
+            for child in open(f"/proc/{pid}/task/{task}/children").read().split():
+                out += [int(child)] + descendants(int(child))
+    except OSError:
+        pass
+    return out
+
+
 def case(label, args, stdin=None, stdout=subprocess.DEVNULL, shell=None, sig=None, after=None):
-    """Run one case; `shell` runs a shell line instead (for pipes and redirections)."""
+    """Run one case under /usr/bin/time; `shell` runs a shell line instead (for pipes and
+    redirections). A signal goes to the processes under `time`, as a terminal's Ctrl-C would."""
     timing = os.path.join(WORK, "time.txt")
     cmd = ["/usr/bin/time", "-f", "%e %M", "-o", timing]
     cmd += ["sh", "-c", shell] if shell else [MIMIC] + args
     start = time.time()
     p = subprocess.Popen(cmd, cwd=WORK, stdin=stdin, stdout=stdout, stderr=subprocess.PIPE,
-                         env=dict(os.environ, MIMIC=MIMIC), start_new_session=True)
+                         env=dict(os.environ, MIMIC=MIMIC))
     waited = None
     if sig:
         time.sleep(after)
-        os.killpg(p.pid, sig)
+        for child in descendants(p.pid):
+            try:
+                os.kill(child, sig)
+            except ProcessLookupError:
+                pass
         waited = time.time()
     try:
         _, err = p.communicate(timeout=900)
     except subprocess.TimeoutExpired:
-        os.killpg(p.pid, signal.SIGKILL)
+        p.kill()
         _, err = p.communicate()
     end = time.time()
     try:
         secs, kb = open(timing).read().split()[-2:]
     except (OSError, ValueError):
         secs, kb = f"{end - start:.2f}", "0"
-    lines = [l for l in err.decode(errors="replace").splitlines() if l.strip() and "Command" not in l]
+    lines = [l for l in err.decode(errors="replace").splitlines()
+             if l.strip() and not l.startswith("Command ")]
     msg = lines[0] if lines else ""
-    code = p.returncode
+    # time reports a child killed by a signal as its own status 128 + n.
     shown = f"{end - waited:.2f} after the signal" if waited else secs
-    rows.append((label, code, msg[:150].replace("|", "\\|"), shown, int(kb) // 1024))
+    rows.append((label, p.returncode, msg[:150].replace("|", "\\|"), shown, int(kb) // 1024))
+
+
+def quiet(args):
+    subprocess.run([MIMIC] + args, cwd=WORK, stdout=subprocess.DEVNULL)
 
 
 def main():
@@ -104,7 +126,8 @@ def main():
     write("seen1e6.toml", seen.replace("[run]", "[run]\nsample_rate_hz = 1e6"))
     case("check observe=behaviour at 1e6 Hz", ["check", "seen1e6.toml"])
     flower = open(f"{ROOT}/configs/robot-flower.toml").read()
-    write("fast.toml", flower.replace('kind = "robot"', 'kind = "robot"\ncontrol_rate_hz = 10000')
+    import re
+    write("fast.toml", re.sub(r"control_rate_hz = [0-9.]+", "control_rate_hz = 10000", flower)
           .replace("periods = 10", "periods = 2"))
     case("flower at 10 kHz control, 2 periods", ["run", "fast.toml", "--quiet", "--out", "fast"])
     big = [str(j) for j in range(1, 2001)]
@@ -127,7 +150,8 @@ def main():
     write("seenlong.toml", seen.replace("periods = 10", "periods = 400"))
     case("observe=behaviour pre-render, SIGINT at 2 s", ["run", "seenlong.toml", "--quiet", "--out", "sl"],
          sig=signal.SIGINT, after=2)
-    case("drive >&-", [], shell=f'"$MIMIC" drive {ROOT}/configs/robot-flower.toml >&-')
+    case("drive >&- (as > /dev/null: until --seconds)", [],
+         shell=f'"$MIMIC" drive {ROOT}/configs/robot-flower.toml --seconds 2 >&-')
     case("drive > /dev/full", [], shell=f'"$MIMIC" drive {ROOT}/configs/robot-flower.toml --seconds 2 > /dev/full')
     os.mkfifo(os.path.join(WORK, "stall"))
     reader = subprocess.Popen(["sh", "-c", f"exec sleep 60 < {WORK}/stall"])
@@ -155,7 +179,7 @@ def main():
                                                            'kind = "clip"\npath = "silent.wav"\n[[backend.motifs]]', 1))
     case("silent clip", ["check", "silent.toml"])
     write("pair.toml", PAIR + "[learner]\n")
-    subprocess.run([MIMIC, "run", "pair.toml", "--quiet", "--out", "learned"], cwd=WORK)
+    quiet(["run", f"{ROOT}/configs/paper-3-robots.toml", "--quiet", "--out", "learned"])
     s = json.load(open("learned/summary.json"))
     s["learner"]["order"] = [1.9, 3, 2]
     json.dump(s, open("learned/summary.json", "w"))
@@ -167,20 +191,19 @@ def main():
     # Data lost before.
     write("precious.txt", "mine\n")
     case("sweep --out precious.txt", ["sweep", "--n", "3", "--count", "1", "--quiet", "--out", "precious.txt"])
-    subprocess.run([MIMIC, "sweep", "--n", "3,4", "--count", "3", "--seed", "1", "--quiet", "--out", "s.csv"], cwd=WORK)
+    quiet(["sweep", "--n", "3,4", "--count", "3", "--seed", "1", "--quiet", "--out", "s.csv"])
     case("sweep with other options into a finished CSV", ["sweep", "--n", "3", "--count", "2", "--quiet", "--out", "s.csv"])
     for k in (1, 2):
-        subprocess.run([MIMIC, "sweep", "--n", "3,4", "--count", "3", "--seed", "1", "--shard", f"{k}/2",
-                        "--quiet", "--out", f"p{k}.csv"], cwd=WORK)
-    subprocess.run([MIMIC, "sweep", "--n", "3,4", "--count", "3", "--seed", "9", "--shard", "2/2",
-                    "--quiet", "--out", "q2.csv"], cwd=WORK)
+        quiet(["sweep", "--n", "3,4", "--count", "3", "--seed", "1", "--shard", f"{k}/2",
+               "--quiet", "--out", f"p{k}.csv"])
+    quiet(["sweep", "--n", "3,4", "--count", "3", "--seed", "9", "--shard", "2/2", "--quiet", "--out", "q2.csv"])
     case("sweep merge of parts of two sweeps", ["sweep", "merge", "p1.csv", "q2.csv", "--out", "m1.csv"])
     lines = open("p2.csv").read().splitlines(True)
     write("short.csv", "".join(lines[:-1]))
     case("sweep merge, a part missing its last teacher", ["sweep", "merge", "p1.csv", "short.csv", "--out", "m2.csv"])
     write("forged.csv", lines[0] + lines[1].replace(lines[1].split(",")[0], "999999", 1))
     case("sweep merge, a forged row n = 999999", ["sweep", "merge", "p1.csv", "forged.csv", "--out", "m3.csv"])
-    subprocess.run([MIMIC, "run", "pair.toml", "--quiet", "--out", "x"], cwd=WORK)
+    quiet(["run", "pair.toml", "--quiet", "--out", "x"])
     write("x/NOTES.txt", "mine\n")
     case("rerun into a folder with NOTES.txt", ["run", "pair.toml", "--quiet", "--out", "x"])
     rows[-1] = rows[-1][:2] + (rows[-1][2] or ("NOTES.txt kept" if os.path.exists("x/NOTES.txt") else "NOTES.txt LOST"),) + rows[-1][3:]

@@ -202,7 +202,8 @@ fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Res
                         x.span(),
                         format!("{key}.{name}"),
                         format!(
-                            "{val} is out of range: allowed {LOWEST_AUDIBLE_HZ} ≤ Hz < {nyquist} (audible, and below half the sample rate)"
+                            "{} is out of range: allowed {LOWEST_AUDIBLE_HZ} ≤ Hz < {nyquist} (audible, and below half the sample rate)",
+                            engine::output::number(val)
                         ),
                     )
                 }
