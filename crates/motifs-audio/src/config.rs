@@ -203,7 +203,12 @@ fn sound(src: &Source<'_>, j: usize, m: &Spanned<RawMotif>, nyquist: f64) -> Res
                         format!("{key}.{name}"),
                         format!(
                             "{} is out of range: allowed {LOWEST_AUDIBLE_HZ} ≤ Hz < {nyquist} (audible, and below half the sample rate)",
-                            engine::output::number(val)
+                            // As written, unless that takes hundreds of digits (5e-324).
+                            if (1e-6..1e15).contains(&val.abs()) {
+                                val.to_string()
+                            } else {
+                                engine::output::number(val)
+                            }
                         ),
                     )
                 }
