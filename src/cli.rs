@@ -3,7 +3,7 @@
 use crate::error::{MimicError, Result};
 pub use crate::rhythm::{calibrate_json, calibrate_value, durations_json, durations_value};
 use crate::rhythm::{check_epsilon, parse_list};
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, FromArgMatches, Parser, Subcommand};
 use std::path::PathBuf;
 
 /// Learn a sequence of behaviours by watching another machine.
@@ -88,6 +88,10 @@ pub enum Command {
         /// Accept runs past the documented work and output limits.
         #[arg(long = "allow-large")]
         allow_large: bool,
+        /// Print what was checked as JSON on stdout: the config, its motifs, the teacher's
+        /// order and period.
+        #[arg(long)]
+        json: bool,
     },
     /// Play a config's teacher (or what a run's learner learned) at wall-clock pace: one JSON
     /// line per control tick on stdout, for a bridge to a real robot; Ctrl-C or a closed pipe
@@ -186,6 +190,17 @@ pub enum Command {
     /// Slurm job array / Kubernetes Indexed Job, read from the environment), then
     /// mimic sweep merge part-*.csv --out all.csv.
     Sweep(SweepArgs),
+    /// Shell completions of this command line, on stdout.
+    ///
+    /// Example: mimic completions bash > ~/.local/share/bash-completion/completions/mimic
+    Completions {
+        /// bash, zsh, fish, elvish or powershell.
+        shell: clap_complete::Shell,
+    },
+    /// The manual page (roff, section 1), on stdout.
+    ///
+    /// Example: mimic manpage > mimic.1 && man ./mimic.1
+    Manpage,
 }
 
 /// `mimic sweep`: a sweep (or one shard of it), or `merge` of shards.
@@ -262,6 +277,10 @@ pub struct SweepFlags {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Print the rows as JSON on stdout (an array of objects with the CSV's columns) instead
+    /// of the table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `--integration`'s value, or an error naming the choices.
@@ -341,7 +360,15 @@ fn sweep_command(args: SweepArgs) -> Result<()> {
         });
     }
     let rows: Vec<crate::sweep::SweepRow> = outcome.rows.into_iter().map(|(_, r)| r).collect();
-    crate::console::out(&crate::sweep::table(&rows, &sizes))?;
+    if f.json {
+        let list: Vec<serde_json::Value> = rows.iter().map(crate::sweep::row_json).collect();
+        crate::outln!(
+            "{}",
+            serde_json::to_string_pretty(&list).unwrap_or_default()
+        )?;
+    } else {
+        crate::console::out(&crate::sweep::table(&rows, &sizes))?;
+    }
     if !f.quiet {
         let part = if shard.count > 1 {
             format!(", shard {}", shard.label())
@@ -360,6 +387,35 @@ fn sweep_command(args: SweepArgs) -> Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// `mimic check`: the config planned as `run` would plan it, nothing run.
+fn check_command(
+    path: &std::path::Path,
+    allow_large: bool,
+    json: bool,
+    registry: &crate::Registry,
+) -> Result<()> {
+    let cfg = crate::config::Config::load_with(path, registry)?;
+    let plan = crate::plan::plan(&cfg, allow_large)?;
+    if json {
+        let t = &plan.teacher;
+        let order = t.network.pathway().order();
+        let v = serde_json::json!({
+            "config": cfg.path,
+            "ok": true,
+            "motifs": cfg.n(),
+            "teacher": {
+                "order": order,
+                "period_s": t.period_s(),
+                "durations_s": t.durations.seconds(t.time_scale_s),
+            },
+            "time_unit": if cfg.time_scale_s.is_some() { "s" } else { "model units (1 s each)" },
+        });
+        crate::outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())
+    } else {
+        crate::outln!("{}: ok ({} motifs)", cfg.path.display(), cfg.n())
+    }
 }
 
 /// `--out` must be a regular file or nothing: never a folder, a device, a FIFO or a link.
@@ -444,7 +500,32 @@ pub fn main() -> std::process::ExitCode {
 /// }
 /// ```
 pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
-    let cli = Cli::parse();
+    main_as(crate::program::Program::default(), registry)
+}
+
+/// [`main_with`] under a name, about text and version of one's own (`--help`, `--version`,
+/// completions, the manual page), for a third-party binary.
+///
+/// ```no_run
+/// fn main() -> std::process::ExitCode {
+///     let me = mimic::program::Program { name: "ledmimic", about: "mimic with LEDs", version: "1.0.0" };
+///     mimic::cli::main_as(me, mimic::Registry::default())
+/// }
+/// ```
+pub fn main_as(
+    program: crate::program::Program,
+    registry: crate::Registry,
+) -> std::process::ExitCode {
+    let cli = match program
+        .command()
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m))
+    {
+        Ok(cli) => cli,
+        // --help and --version end here too, with clap's own exit status.
+        Err(e) => e.exit(),
+    };
+    crate::logging::init();
     // Ctrl-C and SIGTERM stop every command at its next step (planning included).
     crate::interrupt::install();
     let result = match cli.command {
@@ -461,9 +542,10 @@ pub fn main_with(registry: crate::Registry) -> std::process::ExitCode {
         Command::Check {
             config,
             allow_large,
-        } => crate::config::Config::load_with(&config, &registry)
-            .and_then(|cfg| crate::plan::plan(&cfg, allow_large).map(|_| cfg))
-            .and_then(|cfg| crate::outln!("{}: ok ({} motifs)", cfg.path.display(), cfg.n())),
+            json,
+        } => check_command(&config, allow_large, json, &registry),
+        Command::Completions { shell } => crate::console::out(&program.completions(shell)),
+        Command::Manpage => crate::console::out(&program.manpage()),
         Command::Durations {
             order,
             alpha,

@@ -35,12 +35,14 @@ pub mod interrupt;
 pub mod learned;
 pub mod live;
 pub mod lock;
+pub mod logging;
 pub mod metrics;
 #[cfg(feature = "microphone")]
 pub mod microphone;
 pub mod plan;
 #[cfg(feature = "playback")]
 pub mod playback;
+pub mod program;
 pub mod recorder;
 pub mod registry;
 pub mod report;

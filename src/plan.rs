@@ -38,6 +38,13 @@ pub fn plan(cfg: &Config, allow_large: bool) -> Result<Plan> {
         other => other,
     })?;
     let period_s = teacher.period_s();
+    log::info!(
+        "planned {}: {} motifs, order {:?}, period {period_s:.6} s ({} integration)",
+        cfg.path.display(),
+        cfg.n(),
+        teacher.network.pathway().order(),
+        cfg.integration.resolve(cfg.epsilon, cfg.n()).name()
+    );
     let infeasible = |key: &'static str, message: String| cfg.infeasible(key, message);
     if !(period_s.is_finite() && period_s > 0.0) {
         return Err(infeasible(

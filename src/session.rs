@@ -158,7 +158,17 @@ pub fn run_observed(
     if let Some(st) = stage.as_mut() {
         engine_run = with_devices(engine_run, st.as_mut());
     }
+    log::info!(
+        "running into {} (teacher and learner at {rate} Hz)",
+        out.display()
+    );
     let outcome = engine_run.run()?;
+    log::info!(
+        "stopped: {} at {:.3} s after {} samples",
+        outcome.stop.name(),
+        outcome.t_end_s,
+        outcome.samples
+    );
     finish_run(Finish {
         cfg,
         prepared: &prepared,

@@ -134,6 +134,12 @@ impl Staging {
             return Ok(());
         }
         let users = user_entries(&self.target);
+        log::debug!(
+            "swapping {} in for {} ({} files of the user's kept)",
+            self.staging.display(),
+            self.target.display(),
+            users.len()
+        );
         if let Some(clash) = users.iter().find(|u| self.staging.join(u).exists()) {
             self.keep = true;
             return Err(refused(

@@ -44,6 +44,74 @@ fn a_closed_pipe_ends_quietly() {
     }
 }
 
+/// Every verb that prints, its reader gone at once: exit 0, no panic, its files written.
+#[test]
+fn every_verb_ends_quietly_on_a_closed_pipe() {
+    let dir = std::env::temp_dir().join(format!("mimic-pipes-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = env!("CARGO_MANIFEST_DIR");
+    let robot = format!("{root}/configs/paper-3-robots.toml");
+    let cfg = config();
+    for k in 1..=2 {
+        let shard = format!("{k}/2");
+        let out = format!("p{k}.csv");
+        let status = mimic()
+            .args([
+                "sweep", "--n", "3", "--count", "2", "--quiet", "--shard", &shard, "--out", &out,
+            ])
+            .current_dir(&dir)
+            .status()
+            .unwrap();
+        assert!(status.success());
+    }
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["run", &cfg, "--out", "r1"],
+        vec!["run", &cfg, "--json", "--out", "r2"],
+        vec!["render", &cfg, "--out", "r3"],
+        vec!["check", &cfg, "--json"],
+        vec!["sweep", "--n", "3", "--count", "2", "--out", "s.csv"],
+        vec![
+            "sweep", "--n", "3", "--count", "2", "--json", "--out", "sj.csv",
+        ],
+        vec!["sweep", "merge", "p1.csv", "p2.csv", "--out", "m.csv"],
+        vec!["drive", &robot, "--seconds", "1"],
+        vec!["completions", "bash"],
+        vec!["manpage"],
+    ];
+    for args in cases {
+        let mut child = mimic()
+            .args(&args)
+            .current_dir(&dir)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let status = child.wait().unwrap();
+        let mut err = String::new();
+        child
+            .stderr
+            .take()
+            .unwrap()
+            .read_to_string(&mut err)
+            .unwrap();
+        assert_eq!(status.code(), Some(0), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    // What the verbs write to files is there whatever happened to their standard output.
+    for file in [
+        "r1/summary.json",
+        "r2/summary.json",
+        "r3/summary.json",
+        "s.csv",
+        "m.csv",
+    ] {
+        assert!(dir.join(file).exists(), "{file}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_full_device_is_an_error_of_one_line() {
     if !std::path::Path::new("/dev/full").exists() {

@@ -346,6 +346,39 @@ pub fn rows_csv(opts: &SweepOptions, rows: &[SweepRow]) -> String {
     out
 }
 
+/// A row as JSON, with the CSV's column names (`null` where the CSV has NaN).
+///
+/// ```
+/// let row = mimic::sweep::SweepRow { n: 3, seed: 17, iterations: Some(2), wiring_correct: true,
+///     periods_to_1e_3: None, kappa: Some(0.03), max_true_residual: 1e-10,
+///     min_false_residual: f64::INFINITY };
+/// let v = mimic::sweep::row_json(&row);
+/// assert_eq!(v["periods_to_1e-3"], serde_json::Value::Null);
+/// assert_eq!(v["min_false_residual"], "inf");
+/// ```
+pub fn row_json(r: &SweepRow) -> serde_json::Value {
+    // JSON has no infinity: written as the CSV writes it.
+    let real = |v: f64| {
+        if v.is_finite() {
+            serde_json::json!(v)
+        } else if v.is_nan() {
+            serde_json::Value::Null
+        } else {
+            serde_json::json!(engine::output::number(v))
+        }
+    };
+    serde_json::json!({
+        "n": r.n,
+        "seed": r.seed,
+        "iterations": r.iterations,
+        "wiring_correct": r.wiring_correct,
+        "periods_to_1e-3": r.periods_to_1e_3,
+        "kappa": r.kappa,
+        "max_true_residual": real(r.max_true_residual),
+        "min_false_residual": real(r.min_false_residual),
+    })
+}
+
 /// How a sweep written to a file ended.
 #[derive(Debug, Clone)]
 pub struct SweepOutcome {
@@ -461,6 +494,10 @@ pub fn run_to_file(
             let row = row.inspect_err(|_| {
                 failed.store(true, Ordering::Relaxed);
             })?;
+            log::debug!(
+                "sweep teacher {job} (n = {n}, seed {seed}): {} iterations",
+                row.iterations.map_or("no".into(), |i| i.to_string())
+            );
             let line = row_line(job, &row, &origin);
             let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
             f.write_all(line.as_bytes()).map_err(write_err)?;

@@ -1,7 +1,7 @@
 //! Measure the edge residuals e_j of true and false edges across n, ε, sampling step and
 //! observation noise: the data behind the default edge threshold.
 //!
-//! `cargo run --release -p engine --example edge_margins -- [n] [epsilon] [dt] [noise] [teachers]`
+//! `cargo run --release -p mimic-engine --example edge_margins -- [n] [epsilon] [dt] [noise] [teachers]`
 
 use engine::{Clock, Observation, Observer, Run, StopReason, TeacherSource};
 use learning::{IterationReport, Learner, LearnerConfig};

@@ -52,3 +52,8 @@ pub use own_network::OwnNetwork;
 pub use run::{Role, Run, StopWhen, perform};
 pub use teacher::{NetworkTeacher, RecordedActivity, TeacherSource};
 pub use watch::{Margins, WatchOptions, WatchOutcome, watch, watch_source};
+
+/// The README's example, compiled and run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;

@@ -34,3 +34,8 @@ pub use noise::{NoiseEstimator, NoiseModel};
 pub use period::{Onset, OnsetDetector};
 pub use rewiring::Rewiring;
 pub use timing::TimingRule;
+
+/// The README's example, compiled and run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;

@@ -30,3 +30,8 @@ pub mod wav;
 pub use config::AudioConfig;
 pub use stage::{AudioPlugin, AudioSummary, SynthStage};
 pub use synth::{Gating, Sound, Synth, Waveform};
+
+/// The README's example, compiled and run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;

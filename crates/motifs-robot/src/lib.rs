@@ -33,3 +33,8 @@ pub use config::RobotConfig;
 pub use pioneer::{CommandError, MotifKind, Platform, Pose, WheelCommand};
 pub use robot::{PathSample, Robot, Selection, Walls};
 pub use stage::{MetricSummary, RobotPlugin, RobotStage};
+
+/// The README's example, compiled and run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;

@@ -1,5 +1,5 @@
 //! D(t) (paper eq. 26) on the paper's flower: invariances, what it separates, and noise.
-//! `cargo test -p motifs-robot --test distance -- --nocapture` prints the figures.
+//! `cargo test -p mimic-motifs-robot --test distance -- --nocapture` prints the figures.
 
 use motifs_robot::curvature::{Smoother, distance_of_paths};
 use motifs_robot::{MotifKind, PathSample, Platform, Robot, Selection, WheelCommand};

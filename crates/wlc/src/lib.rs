@@ -54,3 +54,8 @@ pub use motifs::{ActivityTrace, DynMotifs, Motifs, ReadActivity, WinnerLog, chec
 pub use network::{Couplings, DenseNetwork, LogSystem, Network};
 pub use pathway::Pathway;
 pub use stop::StopFlag;
+
+/// The README's example, compiled and run as a doctest so that it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeExample;
