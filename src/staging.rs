@@ -251,9 +251,9 @@ fn fresh_folder(parent: &Path, prefix: &str) -> Result<PathBuf> {
     )))
 }
 
-/// Every file under `root`, as paths relative to it, sorted.
-fn files_under(root: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
+/// Walk `root` depth first: `visit(relative path, is a folder)` says whether to go into a
+/// folder (and is asked about every entry); what it keeps is its own business.
+fn walk(root: &Path, mut visit: impl FnMut(&Path, bool) -> bool) {
     let mut stack = vec![PathBuf::new()];
     while let Some(rel) = stack.pop() {
         let Ok(entries) = std::fs::read_dir(root.join(&rel)) else {
@@ -261,13 +261,23 @@ fn files_under(root: &Path) -> Vec<PathBuf> {
         };
         for e in entries.flatten() {
             let path = rel.join(e.file_name());
-            if e.file_type().is_ok_and(|t| t.is_dir()) {
+            let dir = e.file_type().is_ok_and(|t| t.is_dir());
+            if visit(&path, dir) {
                 stack.push(path);
-            } else {
-                out.push(path);
             }
         }
     }
+}
+
+/// Every file under `root`, as paths relative to it, sorted.
+fn files_under(root: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    walk(root, |path, dir| {
+        if !dir {
+            out.push(path.to_path_buf());
+        }
+        dir
+    });
     out.sort();
     out
 }
@@ -288,24 +298,16 @@ fn user_entries(run: &Path) -> Vec<PathBuf> {
         .flat_map(|f| f.ancestors().skip(1).map(Path::to_path_buf))
         .collect();
     let mut out = Vec::new();
-    let mut stack = vec![PathBuf::new()];
-    while let Some(rel) = stack.pop() {
-        let Ok(entries) = std::fs::read_dir(run.join(&rel)) else {
-            continue;
-        };
-        for e in entries.flatten() {
-            let path = rel.join(e.file_name());
-            if path == Path::new(MARKER) || written.contains(&path) {
-                continue;
-            }
-            let dir = e.file_type().is_ok_and(|t| t.is_dir());
-            if dir && folders.contains(&path) {
-                stack.push(path);
-            } else {
-                out.push(path);
-            }
+    walk(run, |path, dir| {
+        if path == Path::new(MARKER) || written.contains(path) {
+            return false;
         }
-    }
+        if dir && folders.contains(path) {
+            return true;
+        }
+        out.push(path.to_path_buf());
+        false
+    });
     out.sort();
     out
 }

@@ -23,25 +23,30 @@ fn a_closed_pipe_ends_quietly() {
         &["check", &config()],
     ];
     for args in cases {
-        let mut child = mimic()
-            .args(args)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        // Close the reading end at once: every write of the command meets a closed pipe.
-        drop(child.stdout.take());
-        let status = child.wait().unwrap();
-        let mut err = String::new();
-        child
-            .stderr
-            .take()
-            .unwrap()
-            .read_to_string(&mut err)
-            .unwrap();
-        assert_eq!(status.code(), Some(0), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        closed_pipe_ends_quietly(mimic().args(args));
     }
+}
+
+/// Run `cmd` with its standard output's reading end closed at once, so that every write of
+/// the command meets a closed pipe: exit 0 and no panic.
+fn closed_pipe_ends_quietly(cmd: &mut Command) {
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    let args: Vec<_> = cmd.get_args().collect();
+    assert_eq!(status.code(), Some(0), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
 }
 
 /// Every verb that prints, its reader gone at once: exit 0, no panic, its files written.
@@ -80,24 +85,7 @@ fn every_verb_ends_quietly_on_a_closed_pipe() {
         vec!["manpage"],
     ];
     for args in cases {
-        let mut child = mimic()
-            .args(&args)
-            .current_dir(&dir)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        drop(child.stdout.take());
-        let status = child.wait().unwrap();
-        let mut err = String::new();
-        child
-            .stderr
-            .take()
-            .unwrap()
-            .read_to_string(&mut err)
-            .unwrap();
-        assert_eq!(status.code(), Some(0), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        closed_pipe_ends_quietly(mimic().args(&args).current_dir(&dir));
     }
     // What the verbs write to files is there whatever happened to their standard output.
     for file in [

@@ -80,8 +80,8 @@ pub struct Robot {
     path: Vec<PathSample>,
     t: f64,
     wheel_noise: f64,
-    rng: u64,
-    rng_start: u64,
+    rng: rand_chacha::ChaCha8Rng,
+    seed: u64,
     walls: Option<Walls>,
     touching: bool,
     contacts: usize,
@@ -105,8 +105,8 @@ impl Robot {
             path: Vec::new(),
             t: 0.0,
             wheel_noise: 0.0,
-            rng: 0x2545_F491_4F6C_DD1D,
-            rng_start: 0x2545_F491_4F6C_DD1D,
+            rng: rand::SeedableRng::seed_from_u64(0),
+            seed: 0,
             walls: None,
             touching: false,
             contacts: 0,
@@ -150,22 +150,13 @@ impl Robot {
     /// per sample, reproducible from `seed`.
     pub fn with_wheel_noise(mut self, sd: f64, seed: u64) -> Self {
         self.wheel_noise = sd;
-        self.rng = seed ^ 0x9E37_79B9_7F4A_7C15;
-        self.rng_start = self.rng;
+        self.seed = seed;
+        self.rng = rand::SeedableRng::seed_from_u64(seed);
         self
     }
 
     fn normal(&mut self) -> f64 {
-        // xorshift64* then Box–Muller: small, reproducible, no dependency.
-        let mut next = || {
-            self.rng ^= self.rng >> 12;
-            self.rng ^= self.rng << 25;
-            self.rng ^= self.rng >> 27;
-            ((self.rng.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5)
-                / (1u64 << 53) as f64
-        };
-        let (u1, u2) = (next(), next());
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        engine::normal(&mut self.rng)
     }
 
     /// The command the activity `x` selects (before wheel noise), and the motif of the most
@@ -275,7 +266,7 @@ impl Motifs for Robot {
     fn reset(&mut self) {
         self.path.clear();
         self.t = 0.0;
-        self.rng = self.rng_start;
+        self.rng = rand::SeedableRng::seed_from_u64(self.seed);
         self.touching = false;
         self.contacts = 0;
     }
