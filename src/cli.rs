@@ -78,6 +78,9 @@ pub enum Command {
         /// Config, output folder, periods, quiet.
         #[command(flatten)]
         target: Target,
+        /// Print the summary as JSON on stdout.
+        #[arg(long)]
+        json: bool,
     },
     /// Validate a config without running it.
     ///
@@ -534,9 +537,9 @@ pub fn main_as(
             &target.flags(seed, json, false),
             &registry,
         ),
-        Command::Render { target } => crate::command::run_command_with(
+        Command::Render { target, json } => crate::command::run_command_with(
             &target.config,
-            &target.flags(None, false, true),
+            &target.flags(None, json, true),
             &registry,
         ),
         Command::Check {

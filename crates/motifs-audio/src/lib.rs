@@ -19,6 +19,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod config;
+#[cfg(feature = "decode")]
 pub mod decode;
 pub mod listen;
 pub mod live;

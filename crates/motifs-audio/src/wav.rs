@@ -223,12 +223,13 @@ pub fn decode(bytes: &[u8], name: &str) -> Result<Audio, WavError> {
     })
 }
 
-/// Read an audio file: WAV (hound), else FLAC, Ogg/Vorbis or MP3 (symphonia). A 16-bit or float
+/// Read an audio file: WAV (hound), else FLAC, Ogg/Vorbis or MP3 (symphonia, feature `decode`,
+/// on by default). A 16-bit or float
 /// WAV streams from the file mixed to mono (the samples the listener and the clips use), its
 /// length checked against [`MAX_FRAMES`] from its header before a sample is read.
 ///
 /// # Errors
-/// As [`decode`] and [`crate::decode::decode`], the file cannot be read, or it is longer than
+/// As [`decode`] and `decode::decode` (feature `decode`), the file cannot be read, or it is longer than
 /// [`MAX_FRAMES`].
 pub fn read(path: &Path) -> Result<Audio, WavError> {
     let name = path.display().to_string();
@@ -261,6 +262,7 @@ pub fn read(path: &Path) -> Result<Audio, WavError> {
     })?;
     let audio = match decode(&bytes, &name) {
         // Not RIFF/WAVE, or a WAV encoding hound does not read (24-bit, 8-bit, …): symphonia.
+        #[cfg(feature = "decode")]
         Err(WavError::Read { .. } | WavError::Unsupported { .. })
             if !looks_like_16_or_32_bit_wav(&bytes) =>
         {

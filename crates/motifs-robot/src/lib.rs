@@ -25,12 +25,13 @@ pub mod live;
 pub mod pioneer;
 pub mod recognise;
 pub mod robot;
+#[cfg(feature = "rosbag")]
 pub mod rosbag;
 pub mod stage;
 pub mod units;
 
 pub use config::RobotConfig;
-pub use pioneer::{CommandError, MotifKind, Platform, Pose, WheelCommand};
+pub use pioneer::{CommandError, MotifKind, Platform, Pose, WheelCommand, twist};
 pub use robot::{PathSample, Robot, Selection, Walls};
 pub use stage::{MetricSummary, RobotPlugin, RobotStage};
 

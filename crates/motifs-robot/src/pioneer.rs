@@ -239,6 +239,18 @@ impl Pose {
     }
 }
 
+/// The Twist a motif command is published as: (`linear.x` m/s, `angular.z` rad/s).
+///
+/// ```
+/// use motifs_robot::{MotifKind, Platform, WheelCommand};
+/// let p = Platform::default();
+/// let left = WheelCommand::new(MotifKind::Left, 0.1, Some(0.2), &p).unwrap();
+/// assert_eq!(motifs_robot::twist(&left), (0.1, 0.5)); // counter-clockwise: positive
+/// ```
+pub fn twist(cmd: &WheelCommand) -> (f64, f64) {
+    (cmd.speed.value(), cmd.turn_rate.value())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

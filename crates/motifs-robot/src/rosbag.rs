@@ -11,24 +11,15 @@
 //! | `…/motif` | `std_msgs/msg/UInt8` | control rate: the running motif, 1-based |
 //!
 //! and `/distance` (`std_msgs/msg/Float64`, camera rate): D(t) between the two camera views.
-//! Times start at 0 s (the run's clock), in nanoseconds.
+//! Times start at 0 s (the run's clock), in nanoseconds. Feature `rosbag` (on by default: the
+//! `mcap` crate); without it a run writes no bag.
 
-use crate::pioneer::WheelCommand;
 use crate::robot::PathSample;
 use std::collections::BTreeMap;
 use std::io::Cursor;
 
-/// The Twist a motif command is published as: (`linear.x` m/s, `angular.z` rad/s).
-///
-/// ```
-/// use motifs_robot::{MotifKind, Platform, WheelCommand};
-/// let p = Platform::default();
-/// let left = WheelCommand::new(MotifKind::Left, 0.1, Some(0.2), &p).unwrap();
-/// assert_eq!(motifs_robot::rosbag::twist(&left), (0.1, 0.5)); // counter-clockwise: positive
-/// ```
-pub fn twist(cmd: &WheelCommand) -> (f64, f64) {
-    (cmd.speed.value(), cmd.turn_rate.value())
-}
+/// The Twist a motif command is published as ([`crate::twist`]).
+pub use crate::pioneer::twist;
 
 /// CDR (little endian, plain) serialisation, aligned from the start of the payload.
 #[derive(Debug, Default)]

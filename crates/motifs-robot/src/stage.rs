@@ -81,7 +81,7 @@ impl Backend for RobotConfig {
 }
 
 /// The robot in `mimic drive`: each tick's `cmd_vel` as a Twist's two non-zero fields
-/// ([`crate::rosbag::twist`]) and the running motif, 1-based.
+/// ([`crate::twist`]) and the running motif, 1-based.
 struct LiveRobot {
     robot: Robot,
     camera: (f64, f64, [f64; 3]),
@@ -104,7 +104,7 @@ impl engine::plugin::LiveCamera for LiveCameraView {
         let dt = t_s - self.last_t;
         self.last_t = t_s;
         let (cmd, _) = self.robot.command_for(x);
-        let (v, w) = crate::rosbag::twist(&cmd);
+        let (v, w) = crate::twist(&cmd);
         let (px, py, h) = self.pose;
         self.pose = if w.abs() < 1e-12 {
             (px + v * dt * h.cos(), py + v * dt * h.sin(), h)
@@ -140,7 +140,7 @@ impl LiveDevice for LiveRobot {
 
     fn command(&mut self, x: &[f64]) -> String {
         let (cmd, motif) = self.robot.command_for(x);
-        let (v, w) = crate::rosbag::twist(&cmd);
+        let (v, w) = crate::twist(&cmd);
         format!(
             "\"linear_x\": {}, \"angular_z\": {}, \"motif\": {}",
             json_number(v),
@@ -499,6 +499,7 @@ fn write_robot_outputs(
         b[0] >= 0.0 && b[1] >= 0.0 && b[2] <= cfg.arena_m[0] && b[3] <= cfg.arena_m[1]
     };
     let learner_box = with_learner.then(|| bounding_box(lp));
+    #[cfg(feature = "rosbag")]
     write_rosbag(dir, stage, &ot, &ol, h, &d)?;
     let metric = MetricSummary {
         final_distance: d.last().map(|p| p.1),
@@ -538,6 +539,7 @@ fn write_robot_outputs(
 }
 
 /// `robot.mcap` and `metadata.yaml`: the run as a ROS 2 bag ([`crate::rosbag`]).
+#[cfg(feature = "rosbag")]
 fn write_rosbag(
     dir: &mut OutputDir,
     stage: &RobotStage,

@@ -263,7 +263,7 @@ pub fn measure_durations(net: &Network, opts: &MeasureOptions) -> Result<Duratio
     }
 }
 
-/// [`measure_durations`] for any [`LogSystem`] (e.g. a [`crate::DenseNetwork`]).
+/// [`measure_durations`] for any [`LogSystem`] (e.g. a `DenseNetwork`, feature `dense`).
 ///
 /// # Errors
 /// As [`measure_durations`].

@@ -21,7 +21,7 @@
 //! ```
 //!
 //! Modules, one job each: [`pathway`] (which neuron follows which), [`network`] (the
-//! right-hand side, structured and dense), [`integrate`] (Dormand–Prince 8(5,3) or 5(4) in `ln x` with
+//! right-hand side, structured; dense ρ in `dense`, feature `dense`), [`integrate`] (Dormand–Prince 8(5,3) or 5(4) in `ln x` with
 //! dense output), [`durations`] (switch times, on-times, period), [`calibrate`](mod@calibrate) (α from target
 //! durations), [`motifs`] (the backend trait). A new backend in one file:
 //! `examples/custom_backend.rs` in the repository.
@@ -30,6 +30,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod calibrate;
+#[cfg(feature = "dense")]
+pub mod dense;
 pub mod durations;
 pub mod error;
 pub mod fastexp;
@@ -41,6 +43,8 @@ mod simd;
 pub mod stop;
 
 pub use calibrate::{CalibrateOptions, Calibration, calibrate};
+#[cfg(feature = "dense")]
+pub use dense::DenseNetwork;
 pub use durations::{
     Durations, MeasureOptions, Switch, SwitchTracker, Trajectory, argmax, initial_state,
     measure_durations, measure_system,
@@ -51,7 +55,7 @@ pub use integrate::{
     QuiescentLaw, RecordedCycle, Solver, SparseSample, Stats, Tolerances,
 };
 pub use motifs::{ActivityTrace, DynMotifs, Motifs, ReadActivity, WinnerLog, check_backend};
-pub use network::{Couplings, DenseNetwork, LogSystem, Network};
+pub use network::{Couplings, LogSystem, Network};
 pub use pathway::Pathway;
 pub use stop::StopFlag;
 
