@@ -72,28 +72,40 @@ pub struct LineOut {
     pub skipped: u64,
 }
 
+/// How long [`LineOut::write`] waits for a reader that has no room.
+#[derive(Debug, Clone, Copy)]
+pub enum Wait<'a> {
+    /// Not at all: the line is skipped.
+    No,
+    /// Until the flag is raised (Ctrl-C).
+    Until(&'a std::sync::atomic::AtomicBool),
+    /// At most this long.
+    For(std::time::Duration),
+}
+
 impl LineOut {
-    /// Write `line` (at most 4096 bytes, so that it goes in one piece). With `wait`, wait for
-    /// room until the flag is raised; without, skip the line when there is no room now.
+    /// Write `line` (at most 4096 bytes, so that it goes in one piece) when the reader has
+    /// room for it, waiting as `wait` says; a line there was no room for is skipped.
     ///
     /// ```
-    /// let mut out = mimic::console::LineOut::default();
-    /// assert_ne!(out.write("{\"t\": 0}\n", None), mimic::console::Sent::Closed);
+    /// use mimic::console::{LineOut, Sent, Wait};
+    /// let mut out = LineOut::default();
+    /// assert_ne!(out.write("{\"t\": 0}\n", Wait::No), Sent::Closed);
     /// ```
-    pub fn write(&mut self, line: &str, wait: Option<&std::sync::atomic::AtomicBool>) -> Sent {
+    pub fn write(&mut self, line: &str, wait: Wait<'_>) -> Sent {
         if self.closed {
             return Sent::Closed;
         }
-        loop {
-            if room(if wait.is_some() { 100 } else { 0 }) {
-                break;
-            }
-            match wait {
-                Some(stop) if !stop.load(std::sync::atomic::Ordering::Relaxed) => {}
-                _ => {
-                    self.skipped += 1;
-                    return Sent::Skipped;
-                }
+        let start = std::time::Instant::now();
+        let waiting = || match wait {
+            Wait::No => false,
+            Wait::Until(stop) => !stop.load(std::sync::atomic::Ordering::Relaxed),
+            Wait::For(limit) => start.elapsed() < limit,
+        };
+        while !room(if matches!(wait, Wait::No) { 0 } else { 100 }) {
+            if !waiting() {
+                self.skipped += 1;
+                return Sent::Skipped;
             }
         }
         let mut out = std::io::stdout().lock();

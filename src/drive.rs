@@ -8,7 +8,7 @@
 //! it quietly with exit status 0.
 
 use crate::config::{Config, TeacherConfig, TeacherInput, TeacherRhythm};
-use crate::console::{LineOut, Sent};
+use crate::console::{LineOut, Sent, Wait};
 use crate::error::{MimicError, Result};
 use crate::registry::Registry;
 use engine::plugin::LiveDevice;
@@ -207,13 +207,7 @@ impl Live {
         if self.camera.is_none() {
             let line = format!("{{\"t\": {}, {}}}\n", self.t, self.device.stop());
             // A reader that stalls gets a second to take the stopping line.
-            let give_up = Arc::new(AtomicBool::new(false));
-            let flag = give_up.clone();
-            std::thread::spawn(move || {
-                std::thread::sleep(Duration::from_secs(1));
-                flag.store(true, Ordering::Relaxed);
-            });
-            self.out.write(&line, Some(&give_up));
+            self.out.write(&line, Wait::For(Duration::from_secs(1)));
         }
     }
 }
@@ -235,7 +229,7 @@ impl Observer for Live {
         self.t = s.t_s;
         // A reader that went away is the normal end (a failure is kept in `out.failed`); one
         // that stalls holds the drive back, but Ctrl-C still stops it.
-        if self.out.write(&line, Some(&self.stop)) == Sent::Closed {
+        if self.out.write(&line, Wait::Until(&self.stop)) == Sent::Closed {
             self.stop.store(true, Ordering::Relaxed);
         }
     }

@@ -10,7 +10,7 @@
 //! arrival to the command that followed it.
 
 use crate::config::{Config, LiveInput, TeacherConfig, TeacherInput, TeacherRhythm};
-use crate::console::{LineOut, Sent};
+use crate::console::{LineOut, Sent, Wait};
 use crate::error::{MimicError, Result};
 use crate::recorder::{Recorder, Series, SeriesCsv};
 use crate::registry::Registry;
@@ -397,7 +397,7 @@ impl Commands {
     /// A reader that has gone or stalls never holds the learner back: the learner learns on,
     /// lines the reader has no room for are skipped (and counted), a failure is said once.
     fn write(&mut self, line: &str) {
-        if self.out.write(line, None) == Sent::Closed
+        if self.out.write(line, Wait::No) == Sent::Closed
             && let Some(e) = self.out.failed.take()
         {
             crate::console::warn(&format!(

@@ -251,17 +251,7 @@ fn clear_stale_renders(tmp: &std::path::Path) {
             continue;
         };
         let _ = std::fs::remove_dir_all(tmp.join(&base));
-        if let Ok(entries) = std::fs::read_dir(tmp) {
-            let staging = format!(".{base}.staging-");
-            for e in entries.flatten() {
-                let name = e.file_name().to_string_lossy().into_owned();
-                if name.starts_with(&staging)
-                    && e.path().join(crate::staging::STAGING_MARKER).is_file()
-                {
-                    let _ = std::fs::remove_dir_all(e.path());
-                }
-            }
-        }
+        crate::staging::remove_staging_folders(tmp, &base);
         let _ = std::fs::remove_file(tmp.join(format!(".{base}.lock")));
         drop(hold);
     }

@@ -18,7 +18,7 @@ use std::path::{Path, PathBuf};
 pub const MARKER: &str = ".mimic-run";
 
 /// The file that marks a staging folder as mimic's own (so a later run may clear it).
-pub const STAGING_MARKER: &str = ".mimic-staging";
+const STAGING_MARKER: &str = ".mimic-staging";
 
 /// A run in progress into `target`.
 #[derive(Debug)]
@@ -92,17 +92,8 @@ impl Staging {
         std::fs::create_dir_all(&parent).map_err(io(&parent))?;
         let lock = OutputLock::take(target, "--out")?;
         // Holding the lock, any staging folder of ours for this target is a killed run's.
-        let prefix = format!(".{name}.staging-");
-        if let Ok(entries) = std::fs::read_dir(&parent) {
-            for e in entries.flatten() {
-                let ours = e.file_name().to_string_lossy().starts_with(&prefix)
-                    && e.path().join(STAGING_MARKER).is_file();
-                if ours {
-                    let _ = std::fs::remove_dir_all(e.path());
-                }
-            }
-        }
-        let staging = fresh_folder(&parent, &prefix)?;
+        remove_staging_folders(&parent, &name);
+        let staging = fresh_folder(&parent, &format!(".{name}.staging-"))?;
         let me = Self {
             target: target.to_path_buf(),
             staging: staging.clone(),
@@ -228,6 +219,22 @@ pub fn check_target(target: &Path, inputs: &[&Path]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Remove the staging folders of target `name` in `parent` — only those carrying mimic's own
+/// marker. The caller holds the target's lock, so their runs are gone.
+pub(crate) fn remove_staging_folders(parent: &Path, name: &str) {
+    let prefix = format!(".{name}.staging-");
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let ours = e.file_name().to_string_lossy().starts_with(&prefix)
+            && e.path().join(STAGING_MARKER).is_file();
+        if ours {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
 }
 
 /// A staging folder that did not exist: `{prefix}{pid}`, or with a counter after it when a

@@ -480,11 +480,10 @@ impl Config {
     /// assert_eq!(e.to_string(), "pair.toml:3:9: teacher.alpha: too fast");
     /// ```
     pub fn infeasible(&self, key: &'static str, message: String) -> MimicError {
+        let src = Source::new(&self.path, &self.source);
         let at = engine::config::offset_of_key(&self.source, key).map(|offset| {
-            let before = &self.source[..offset];
-            let line = before.matches('\n').count() + 1;
-            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-            (line, column)
+            let l = src.locate(offset);
+            (l.line, l.column)
         });
         MimicError::Infeasible {
             file: self.path.clone(),

@@ -295,22 +295,15 @@ fn read_wav_streaming(path: &Path, name: &str) -> Result<Option<Audio>, WavError
         path: name.into(),
         source: hound::Error::IoError(e),
     };
-    let mut head = [0u8; 36];
-    {
-        use std::io::Read;
-        let mut f = std::fs::File::open(path).map_err(io)?;
-        let mut got = 0;
-        while got < head.len() {
-            match f.read(&mut head[got..]).map_err(io)? {
-                0 => break,
-                k => got += k,
-            }
-        }
-        if got < head.len() || !looks_like_16_or_32_bit_wav(&head) {
-            return Ok(None);
-        }
+    use std::io::{Read, Seek};
+    let mut file = std::fs::File::open(path).map_err(io)?;
+    let mut head = Vec::with_capacity(36);
+    (&mut file).take(36).read_to_end(&mut head).map_err(io)?;
+    if !looks_like_16_or_32_bit_wav(&head) {
+        return Ok(None);
     }
-    let file = std::io::BufReader::new(std::fs::File::open(path).map_err(io)?);
+    file.rewind().map_err(io)?;
+    let file = std::io::BufReader::new(file);
     let read_err = |source| WavError::Read {
         path: name.into(),
         source,
