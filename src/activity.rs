@@ -28,19 +28,17 @@ pub const MIN_DWELL: usize = 3;
 /// A file that cannot be read or whose header is not `t,x1,…,xn` with n ≥ 3, in words that
 /// name the file.
 pub fn motif_count(path: &Path) -> Result<usize, String> {
-    engine::input::check_file(path, engine::input::TABLE_BYTES)?;
-    let first = engine::input::first_line(path)?;
-    header(path, &first)
+    let table = engine::table::Table::open(path, engine::input::TABLE_BYTES)?;
+    header_of(path, table.header())
 }
 
 /// The largest |x| an activity CSV may hold.
 pub const MAX_ACTIVITY: f64 = 10.0;
 
-fn header(path: &Path, line: &str) -> Result<usize, String> {
-    let cells: Vec<&str> = line.trim().split(',').map(str::trim).collect();
+fn header_of(path: &Path, cells: &[String]) -> Result<usize, String> {
     let n = cells.len().saturating_sub(1);
     let expected = (1..=n.max(3)).map(|j| format!("x{j}"));
-    let ok = cells.first() == Some(&"t")
+    let ok = cells.first().is_some_and(|c| c == "t")
         && n >= 3
         && cells[1..].iter().zip(expected).all(|(c, e)| *c == e);
     if ok && n > crate::config::MAX_MOTIFS {
@@ -55,7 +53,7 @@ fn header(path: &Path, line: &str) -> Result<usize, String> {
         Err(format!(
             "{}:1: the header is {:?}: expected t,x1,x2,…,xn with n ≥ 3 (t in seconds)",
             path.display(),
-            line.trim()
+            cells.join(",")
         ))
     }
 }
@@ -83,63 +81,40 @@ fn header(path: &Path, line: &str) -> Result<usize, String> {
 /// back), a row with another number of columns, a neuron that is never on, switches that do
 /// not follow one cycle, fewer than two complete periods; each names the file and the line.
 pub fn read(path: &Path, n: usize) -> Result<HeardRecording, String> {
-    let text = engine::input::read_text(path, engine::input::TABLE_BYTES)?;
-    let mut lines = text.lines();
-    let found = header(path, lines.next().unwrap_or(""))?;
+    let mut table = engine::table::Table::open(path, engine::input::TABLE_BYTES)?;
+    let found = header_of(path, table.header())?;
     if found != n {
         return Err(format!(
             "{}:1: has {found} activity columns but the config has {n} motifs",
             path.display()
         ));
     }
-    let at = |line: usize, what: String| format!("{}:{line}: {what}", path.display());
     let mut trace = ActivityTrace::default();
-    for (k, line) in lines.enumerate() {
-        let line_no = k + 2;
-        if line.trim().is_empty() {
-            continue;
+    while let Some(row) = table.next_row()? {
+        if row.len() != n + 1 {
+            return Err(row.error(&format!(
+                "has {} columns, expected {} (t and x1…x{n})",
+                row.len(),
+                n + 1
+            )));
         }
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        if cells.len() != n + 1 {
-            return Err(at(
-                line_no,
-                format!(
-                    "has {} columns, expected {} (t and x1…x{n})",
-                    cells.len(),
-                    n + 1
-                ),
-            ));
-        }
-        let mut values = Vec::with_capacity(n + 1);
-        for (c, cell) in cells.iter().enumerate() {
-            let name = if c == 0 {
-                "t".to_string()
-            } else {
-                format!("x{c}")
-            };
-            match cell.parse::<f64>() {
-                // A WLC network's activity stays below about 1 + ε; a sensor's noise adds a
-                // little. Anything past ±10 is another quantity (or another unit).
-                Ok(v) if c > 0 && v.is_finite() && v.abs() > MAX_ACTIVITY => {
-                    return Err(at(
-                        line_no,
-                        format!(
-                            "{name} = {cell} is no WLC activity (allowed −{MAX_ACTIVITY} ≤ x ≤ {MAX_ACTIVITY}; a network's x stays below about 1 + ε): the file is in other units"
-                        ),
-                    ));
-                }
-                Ok(v) if v.is_finite() => values.push(v),
-                _ => {
-                    return Err(at(
-                        line_no,
-                        format!("{name} = {cell:?} is not a finite number"),
-                    ));
-                }
+        let t = row.number(0, "t")?;
+        let mut x = Vec::with_capacity(n);
+        for c in 1..=n {
+            let v = row.number(c, &format!("x{c}"))?;
+            // A WLC network's activity stays below about 1 + ε; a sensor's noise adds a
+            // little. Anything past ±10 is another quantity (or another unit).
+            if v.abs() > MAX_ACTIVITY {
+                return Err(row.error(&format!(
+                    "x{c} = {} is no WLC activity (allowed −{MAX_ACTIVITY} ≤ x ≤ {MAX_ACTIVITY}; a network's x stays below about 1 + ε): the file is in other units",
+                    row.cell(c)
+                )));
             }
+            x.push(v);
         }
-        trace.t.push(values[0]);
-        trace.x.push(values[1..].to_vec());
-        check_time(&trace.t).map_err(|m| at(line_no, m))?;
+        trace.t.push(t);
+        trace.x.push(x);
+        check_time(&trace.t).map_err(|m| row.error(&m))?;
     }
     if trace.t.len() < 3 {
         return Err(format!(

@@ -137,6 +137,10 @@ pub enum Command {
         /// No closing line on standard error.
         #[arg(long)]
         quiet: bool,
+        /// The closing report as JSON: the run's summary, one line on standard error
+        /// (standard output carries the commands).
+        #[arg(long)]
+        json: bool,
         /// Read the default microphone instead of standard input (`live = "pcm"`; feature
         /// `microphone`).
         #[cfg(feature = "microphone")]
@@ -313,7 +317,7 @@ fn sweep_command(args: SweepArgs) -> Result<()> {
         let text = crate::sweep::merge(&parts)?;
         let rows = text.lines().count() - 1;
         crate::sweep::replace_file(&out, &text)?;
-        crate::outln!(
+        crate::console::outln!(
             "wrote {} ({rows} teachers from {} parts)",
             out.display(),
             parts.len()
@@ -365,7 +369,7 @@ fn sweep_command(args: SweepArgs) -> Result<()> {
     let rows: Vec<crate::sweep::SweepRow> = outcome.rows.into_iter().map(|(_, r)| r).collect();
     if f.json {
         let list: Vec<serde_json::Value> = rows.iter().map(crate::sweep::row_json).collect();
-        crate::outln!(
+        crate::console::outln!(
             "{}",
             serde_json::to_string_pretty(&list).unwrap_or_default()
         )?;
@@ -383,7 +387,7 @@ fn sweep_command(args: SweepArgs) -> Result<()> {
         } else {
             String::new()
         };
-        crate::outln!(
+        crate::console::outln!(
             "wrote {} ({} teachers{part}{kept})",
             f.out.display(),
             rows.len()
@@ -415,9 +419,9 @@ fn check_command(
             },
             "time_unit": if cfg.time_scale_s.is_some() { "s" } else { "model units (1 s each)" },
         });
-        crate::outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())
+        crate::console::outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())
     } else {
-        crate::outln!("{}: ok ({} motifs)", cfg.path.display(), cfg.n())
+        crate::console::outln!("{}: ok ({} motifs)", cfg.path.display(), cfg.n())
     }
 }
 
@@ -483,7 +487,7 @@ fn play_command(path: &std::path::Path) -> Result<()> {
             flag: "play",
             message: e.to_string(),
         })?;
-        crate::outln!("playing {} ({:.1} s)", file.display(), audio.duration_s())?;
+        crate::console::outln!("playing {} ({:.1} s)", file.display(), audio.duration_s())?;
         crate::playback::play(&audio.to_mono(), audio.sample_rate)?;
     }
     Ok(())
@@ -555,7 +559,7 @@ pub fn main_as(
             epsilon,
             time_scale,
         } => durations_json(&order, &alpha, epsilon, time_scale).and_then(|v| {
-            crate::outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())
+            crate::console::outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())
         }),
         Command::Calibrate {
             order,
@@ -563,7 +567,7 @@ pub fn main_as(
             epsilon,
             time_scale,
         } => calibrate_json(&order, &durations, epsilon, time_scale).and_then(|v| {
-            crate::outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())
+            crate::console::outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())
         }),
         #[cfg(feature = "playback")]
         Command::Play { config } => play_command(&config),
@@ -588,6 +592,7 @@ pub fn main_as(
             clock,
             out,
             quiet,
+            json,
             #[cfg(feature = "microphone")]
             microphone,
         } => match clock.as_str() {
@@ -600,6 +605,7 @@ pub fn main_as(
                     },
                     out: out.as_deref(),
                     quiet,
+                    json,
                 };
                 #[cfg(feature = "microphone")]
                 let from_microphone = microphone;

@@ -8,32 +8,6 @@ use crate::session::{RunOptions, output_folder, run_observed};
 use crate::summary::order_text;
 use std::path::Path;
 
-/// `mimic run`: load, override from flags, run, report.
-///
-/// # Errors
-/// As [`Config::load`] and [`crate::session::run`].
-pub fn run_command(
-    path: &Path,
-    out: Option<&Path>,
-    periods: Option<usize>,
-    quiet: bool,
-    json: bool,
-) -> Result<()> {
-    run_command_with(
-        path,
-        &RunFlags {
-            out,
-            periods,
-            seed: None,
-            quiet,
-            json,
-            teacher_only: false,
-            allow_large: false,
-        },
-        &Registry::default(),
-    )
-}
-
 /// Flags of `mimic run` and `mimic render` that override the config.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RunFlags<'a> {
@@ -92,7 +66,7 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
     };
     let result = run_observed(&cfg, &folder, &options, &mut [])?;
     if json {
-        crate::outln!(
+        crate::console::outln!(
             "{}",
             serde_json::to_string_pretty(&result.summary).unwrap_or_default()
         )?;
@@ -107,18 +81,18 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
         let or_dash = |v: Option<f64>, digits: usize| {
             v.map_or_else(|| "—".to_string(), |v| format!("{v:.digits$}"))
         };
-        crate::outln!(
+        crate::console::outln!(
             "teacher  order {}  period {:.4} s",
             order_text(&t.order),
             t.period_s
         )?;
-        crate::outln!("         durations_s {}", seconds(&t.durations_s))?;
+        crate::console::outln!("         durations_s {}", seconds(&t.durations_s))?;
         if let (Some(l), Some(r), Some(tm)) = (
             &result.summary.learner,
             &result.summary.rewiring,
             &result.summary.timing,
         ) {
-            crate::outln!(
+            crate::console::outln!(
                 "learner  order {}  iterations {} (bound {})  phase {}",
                 order_text(&l.order),
                 r.iterations
@@ -126,14 +100,14 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
                 r.bound,
                 l.phase
             )?;
-            crate::outln!(
+            crate::console::outln!(
                 "         max |γ−α| {:.3e}  κ {} per model unit  periods to 1e-3 {}",
                 tm.max_gamma_error,
                 or_dash(tm.kappa, 5),
                 or_dash(tm.periods_to_1e_3, 2)
             )?;
         }
-        crate::outln!(
+        crate::console::outln!(
             "wrote    {}/ ({})",
             result.out.display(),
             result.summary.files.join(", ")

@@ -9,10 +9,6 @@ use std::io::Write;
 
 /// Write `text` to standard output and flush it.
 ///
-/// ```
-/// mimic::console::out("ok\n").unwrap();
-/// ```
-///
 /// # Errors
 /// A write that fails for another reason than a closed pipe (which exits with status 0).
 pub fn out(text: &str) -> Result<()> {
@@ -31,22 +27,18 @@ pub fn out(text: &str) -> Result<()> {
 }
 
 /// Write a line to standard error, ignoring a failure.
-///
-/// ```
-/// mimic::console::warn("mimic: a message");
-/// ```
 pub fn warn(line: &str) {
     let mut stderr = std::io::stderr().lock();
     let _ = writeln!(stderr, "{line}");
 }
 
 /// [`out`] with `format!` arguments and a newline.
-#[macro_export]
 macro_rules! outln {
     ($($arg:tt)*) => {
         $crate::console::out(&(format!($($arg)*) + "\n"))
     };
 }
+pub(crate) use outln;
 
 /// How a line went to standard output ([`LineOut::write`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -86,12 +78,6 @@ pub enum Wait<'a> {
 impl LineOut {
     /// Write `line` (at most 4096 bytes, so that it goes in one piece) when the reader has
     /// room for it, waiting as `wait` says; a line there was no room for is skipped.
-    ///
-    /// ```
-    /// use mimic::console::{LineOut, Sent, Wait};
-    /// let mut out = LineOut::default();
-    /// assert_ne!(out.write("{\"t\": 0}\n", Wait::No), Sent::Closed);
-    /// ```
     pub fn write(&mut self, line: &str, wait: Wait<'_>) -> Sent {
         if self.closed {
             return Sent::Closed;
@@ -139,4 +125,47 @@ fn room(ms: i32) -> bool {
 #[cfg(not(unix))]
 fn room(_: i32) -> bool {
     true
+}
+
+/// One JSON line of a live device's stream (with its newline): `"t"` first, then the
+/// device's fields, written by serde_json.
+pub fn json_line(t_s: f64, fields: engine::plugin::Fields) -> String {
+    let mut line = engine::plugin::Fields::new();
+    line.insert("t".into(), t_s.into());
+    line.extend(fields);
+    let mut text = serde_json::Value::Object(line).to_string();
+    text.push('\n');
+    text
+}
+
+/// The examples of this module's items, run as tests (the module is private, so
+/// rustdoc cannot run them).
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn example_out() {
+        crate::console::out("ok\n").unwrap();
+    }
+
+    #[test]
+    fn example_warn() {
+        crate::console::warn("mimic: a message");
+    }
+
+    #[test]
+    fn example_write() {
+        use crate::console::{LineOut, Sent, Wait};
+        let mut out = LineOut::default();
+        assert_ne!(out.write("{\"t\": 0}\n", Wait::No), Sent::Closed);
+    }
+
+    #[test]
+    fn example_json_line() {
+        let mut f = crate::engine::plugin::Fields::new();
+        f.insert("motif".into(), 3.into());
+        assert_eq!(
+            crate::console::json_line(0.5, f),
+            "{\"t\":0.5,\"motif\":3}\n"
+        );
+    }
 }

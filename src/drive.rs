@@ -7,13 +7,13 @@
 //! SIGTERM) ends it with a stopping line (zero velocity) and exit status 0; a closed pipe ends
 //! it quietly with exit status 0.
 
-use crate::config::{Config, TeacherConfig, TeacherInput, TeacherRhythm};
-use crate::console::{LineOut, Sent, Wait};
+use crate::config::Config;
+use crate::console::{LineOut, Sent, Wait, json_line};
 use crate::error::{MimicError, Result};
 use crate::registry::Registry;
 use engine::plugin::LiveDevice;
 use engine::{Clock, Observer, Run, Sample, TeacherSource};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -41,7 +41,7 @@ pub struct DriveOptions {
 pub fn drive_command(opts: &DriveOptions, registry: &Registry) -> Result<()> {
     let cfg = match (&opts.config, &opts.learned) {
         (Some(path), None) => Config::load_with(path, registry)?,
-        (None, Some(dir)) => learned_config(dir, registry)?,
+        (None, Some(dir)) => crate::learned::learned_config(dir, registry)?,
         _ => {
             return Err(MimicError::Flag {
                 flag: "drive",
@@ -132,65 +132,6 @@ fn no_live(cfg: &Config) -> MimicError {
     }
 }
 
-/// The config a run's learner learned: the run's own config (echoed in its `summary.json`)
-/// with the learned order, the learned γ as α and the run's time scale.
-///
-/// ```
-/// let dir = std::env::temp_dir().join("mimic-doc-learned");
-/// std::fs::create_dir_all(&dir).unwrap();
-/// std::fs::write(dir.join("summary.json"), "{}").unwrap();
-/// let err = mimic::drive::learned_config(&dir, &mimic::Registry::default()).unwrap_err();
-/// assert!(err.to_string().contains("no config.text"), "{err}");
-/// ```
-///
-/// # Errors
-/// A `summary.json` that cannot be read or is not a learner's run.
-pub fn learned_config(dir: &Path, registry: &Registry) -> Result<Config> {
-    let file = dir.join("summary.json");
-    let bad = |message: String| MimicError::Flag {
-        flag: "--learned",
-        message: format!("{}: {message}", file.display()),
-    };
-    let text = engine::input::read_text(&file, engine::input::TABLE_BYTES).map_err(bad)?;
-    let s: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
-    let field = |v: &serde_json::Value, what: &str| -> Result<Vec<f64>> {
-        v.as_array()
-            .and_then(|a| a.iter().map(serde_json::Value::as_f64).collect())
-            .ok_or_else(|| bad(format!("no {what} (a run with a learner writes it)")))
-    };
-    let source = s["config"]["text"]
-        .as_str()
-        .ok_or_else(|| bad("no config.text".into()))?;
-    let path = PathBuf::from(s["config"]["path"].as_str().unwrap_or("learned.toml"));
-    let mut cfg = Config::parse_with(&path, source, registry)?;
-    let numbers = field(&s["learner"]["order"], "learner.order")?;
-    if let Some(bad_number) = numbers
-        .iter()
-        .find(|v| !(v.fract() == 0.0 && **v >= 1.0 && **v <= 1e9))
-    {
-        return Err(bad(format!(
-            "learner.order holds {bad_number}: not a motif number (a whole number 1..=n)"
-        )));
-    }
-    let order: Vec<i64> = numbers.iter().map(|&v| v as i64).collect();
-    let gamma = field(&s["learner"]["gamma"], "learner.gamma")?;
-    let pathway = wlc::Pathway::from_order(&order)
-        .and_then(wlc::Pathway::require_hamiltonian)
-        .map_err(|e| bad(format!("the learned order {order:?}: {e}")))?;
-    let alpha = wlc::Couplings::teacher(gamma.clone()).map_err(|e| {
-        bad(format!(
-            "the learned γ {gamma:?} is no runnable network ({e}): the learner had not converged"
-        ))
-    })?;
-    cfg.teacher = TeacherInput::Given(TeacherConfig {
-        order: order.iter().map(|&j| j as usize).collect(),
-        pathway,
-        rhythm: TeacherRhythm::Alpha(alpha),
-    });
-    cfg.time_scale_s = s["network"]["time_scale_s"].as_f64().or(cfg.time_scale_s);
-    Ok(cfg)
-}
-
 /// Writes each tick's line at its wall-clock time.
 struct Live {
     device: Box<dyn LiveDevice>,
@@ -205,7 +146,7 @@ impl Live {
     /// The stopping line, unless the reader has gone.
     fn finish(&mut self) {
         if self.camera.is_none() {
-            let line = format!("{{\"t\": {}, {}}}\n", self.t, self.device.stop());
+            let line = json_line(self.t, self.device.stop());
             // A reader that stalls gets a second to take the stopping line.
             self.out.write(&line, Wait::For(Duration::from_secs(1)));
         }
@@ -216,10 +157,10 @@ impl Observer for Live {
     fn sample(&mut self, s: &Sample<'_>) {
         let line = match &mut self.camera {
             Some(c) => match c.see(s.x, s.t_s) {
-                Some(fields) => format!("{{\"t\": {}, {fields}}}\n", s.t_s),
+                Some(fields) => json_line(s.t_s, fields),
                 None => return,
             },
-            None => format!("{{\"t\": {}, {}}}\n", s.t_s, self.device.command(s.x)),
+            None => json_line(s.t_s, self.device.command(s.x)),
         };
         // Absolute deadlines: no drift however long the drive.
         let due = self.start + Duration::from_secs_f64(s.t_s);

@@ -72,10 +72,6 @@ pub enum TimeUnit {
 
 impl TimeUnit {
     /// The axis label, e.g. "time (model units)".
-    ///
-    /// ```
-    /// assert_eq!(mimic::figures::TimeUnit::Model.axis(), "time (model units)");
-    /// ```
     pub fn axis(self) -> &'static str {
         match self {
             Self::Seconds => "time (s)",
@@ -257,13 +253,6 @@ pub fn learning_svg(
 /// `durations.svg`, like the paper's Fig. 2C: a neuron's on-time against its coupling α for
 /// the run's ε (the curve: every α_j = α, measured by `wlc::measure_durations`, as `mimic
 /// durations` does), and the run's own neurons (α_j, T_j) as dots.
-///
-/// ```
-/// use mimic::figures::{TimeUnit, durations_svg};
-/// let curve = mimic::rhythm::on_time_curve(3, 1e-4, 1.0);
-/// let svg = durations_svg(&curve, &[(0.2, 11.07), (0.6, 18.8)], 1e-4, TimeUnit::Model);
-/// assert!(svg.contains("on-time T (model units)"));
-/// ```
 pub fn durations_svg(
     curve: &[(f64, f64)],
     neurons: &[(f64, f64)],
@@ -358,12 +347,6 @@ fn legend_row(svg: &mut String, x: f64, y: f64, entries: &[(String, &str)]) -> f
 /// `network.svg`, like the paper's Fig. 2A: the n neurons on a ring, every pair coupled by
 /// inhibition of strength 2 (thin grey), and the pathway j → σ(j) in red with α_j on it (the
 /// coupling that sets how long neuron j stays on).
-///
-/// ```
-/// let svg = mimic::figures::network_svg(&[1, 3, 2], &[0.2, 0.6, 0.8]);
-/// assert_eq!(svg.matches(r#"class="node""#).count(), 3);
-/// assert!(engine::layout::check(&svg).is_empty());
-/// ```
 pub fn network_svg(order: &[usize], alpha: &[f64]) -> String {
     use std::fmt::Write;
     let n = alpha.len();
@@ -447,11 +430,6 @@ pub fn network_svg(order: &[usize], alpha: &[f64]) -> String {
 }
 
 /// `(n − 1)!`, the number of cyclic orders of n motifs, as text ("4.79e8" for 13).
-///
-/// ```
-/// assert_eq!(mimic::figures::cyclic_orders_text(6), "120");
-/// assert_eq!(mimic::figures::cyclic_orders_text(13), "4.79e8");
-/// ```
 pub fn cyclic_orders_text(n: usize) -> String {
     let log10: f64 = (2..n).map(|k| (k as f64).log10()).sum();
     if log10 < 6.0 {
@@ -667,5 +645,36 @@ mod tests {
         // A short run keeps every interval.
         rec.switches.truncate(10);
         assert_eq!(stripe(&rec, 2, 10.0).len(), 11);
+    }
+}
+
+/// The examples of this module's items, run as tests (the module is private, so
+/// rustdoc cannot run them).
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn example_axis() {
+        assert_eq!(crate::figures::TimeUnit::Model.axis(), "time (model units)");
+    }
+
+    #[test]
+    fn example_durations_svg() {
+        use crate::figures::{TimeUnit, durations_svg};
+        let curve = crate::rhythm::on_time_curve(3, 1e-4, 1.0);
+        let svg = durations_svg(&curve, &[(0.2, 11.07), (0.6, 18.8)], 1e-4, TimeUnit::Model);
+        assert!(svg.contains("on-time T (model units)"));
+    }
+
+    #[test]
+    fn example_network_svg() {
+        let svg = crate::figures::network_svg(&[1, 3, 2], &[0.2, 0.6, 0.8]);
+        assert_eq!(svg.matches(r#"class="node""#).count(), 3);
+        assert!(engine::layout::check(&svg).is_empty());
+    }
+
+    #[test]
+    fn example_cyclic_orders_text() {
+        assert_eq!(crate::figures::cyclic_orders_text(6), "120");
+        assert_eq!(crate::figures::cyclic_orders_text(13), "4.79e8");
     }
 }

@@ -10,12 +10,6 @@ use std::sync::{Arc, OnceLock};
 static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
 
 /// Install the handler (once; later calls return the same flag) and return the flag.
-///
-/// ```
-/// let flag = mimic::interrupt::install();
-/// assert!(std::sync::Arc::ptr_eq(&flag, &mimic::interrupt::install()));
-/// assert!(mimic::interrupt::installed().0.is_some());
-/// ```
 pub fn install() -> Arc<AtomicBool> {
     FLAG.get_or_init(|| {
         let flag = Arc::new(AtomicBool::new(false));
@@ -35,10 +29,6 @@ pub fn installed() -> wlc::StopFlag {
 }
 
 /// [`wlc::MeasureOptions::default`] that stops with the flag.
-///
-/// ```
-/// assert_eq!(mimic::interrupt::measuring().transient_cycles, 2);
-/// ```
 pub fn measuring() -> wlc::MeasureOptions {
     wlc::MeasureOptions {
         stop: installed(),
@@ -47,13 +37,31 @@ pub fn measuring() -> wlc::MeasureOptions {
 }
 
 /// [`wlc::CalibrateOptions::default`] whose every measurement stops with the flag.
-///
-/// ```
-/// assert_eq!(mimic::interrupt::calibrating().rel_tol, 1e-5);
-/// ```
 pub fn calibrating() -> wlc::CalibrateOptions {
     wlc::CalibrateOptions {
         measure: measuring(),
         ..wlc::CalibrateOptions::default()
+    }
+}
+
+/// The examples of this module's items, run as tests (the module is private, so
+/// rustdoc cannot run them).
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn example_install() {
+        let flag = crate::interrupt::install();
+        assert!(std::sync::Arc::ptr_eq(&flag, &crate::interrupt::install()));
+        assert!(crate::interrupt::installed().0.is_some());
+    }
+
+    #[test]
+    fn example_measuring() {
+        assert_eq!(crate::interrupt::measuring().transient_cycles, 2);
+    }
+
+    #[test]
+    fn example_calibrating() {
+        assert_eq!(crate::interrupt::calibrating().rel_tol, 1e-5);
     }
 }

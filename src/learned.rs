@@ -3,9 +3,11 @@
 //! `mimic render learned.toml` plays the learned pattern, and a user can swap the motifs (other
 //! sounds, other manoeuvres) and render it again.
 
-use crate::config::Config;
+use crate::config::{Config, TeacherConfig, TeacherInput, TeacherRhythm};
+use crate::error::{MimicError, Result};
+use crate::registry::Registry;
 use crate::summary::LearnerSummary;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Why a run's learner has no `learned.toml`, or its text.
 ///
@@ -25,7 +27,7 @@ pub fn learned_toml(
     order: &[usize],
     gamma: &[f64],
     time_scale_s: f64,
-) -> Result<String, String> {
+) -> std::result::Result<String, String> {
     let n = gamma.len();
     let mut seen = vec![false; n];
     let one_cycle = order.len() == n
@@ -101,6 +103,65 @@ pub fn of_summary(
     cfg: &Config,
     learner: &LearnerSummary,
     time_scale_s: f64,
-) -> Result<String, String> {
+) -> std::result::Result<String, String> {
     learned_toml(cfg, &learner.order, &learner.alpha, time_scale_s)
+}
+
+/// The config a run's learner learned: the run's own config (echoed in its `summary.json`)
+/// with the learned order, the learned γ as α and the run's time scale.
+///
+/// ```
+/// let dir = std::env::temp_dir().join("mimic-doc-learned");
+/// std::fs::create_dir_all(&dir).unwrap();
+/// std::fs::write(dir.join("summary.json"), "{}").unwrap();
+/// let err = mimic::learned::learned_config(&dir, &mimic::Registry::default()).unwrap_err();
+/// assert!(err.to_string().contains("no config.text"), "{err}");
+/// ```
+///
+/// # Errors
+/// A `summary.json` that cannot be read or is not a learner's run.
+pub fn learned_config(dir: &Path, registry: &Registry) -> Result<Config> {
+    let file = dir.join("summary.json");
+    let bad = |message: String| MimicError::Flag {
+        flag: "--learned",
+        message: format!("{}: {message}", file.display()),
+    };
+    let text = engine::input::read_text(&file, engine::input::TABLE_BYTES).map_err(bad)?;
+    let s: serde_json::Value = serde_json::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    let field = |v: &serde_json::Value, what: &str| -> Result<Vec<f64>> {
+        v.as_array()
+            .and_then(|a| a.iter().map(serde_json::Value::as_f64).collect())
+            .ok_or_else(|| bad(format!("no {what} (a run with a learner writes it)")))
+    };
+    let source = s["config"]["text"]
+        .as_str()
+        .ok_or_else(|| bad("no config.text".into()))?;
+    let path = PathBuf::from(s["config"]["path"].as_str().unwrap_or("learned.toml"));
+    let mut cfg = Config::parse_with(&path, source, registry)?;
+    let numbers = field(&s["learner"]["order"], "learner.order")?;
+    if let Some(bad_number) = numbers
+        .iter()
+        .find(|v| !(v.fract() == 0.0 && **v >= 1.0 && **v <= 1e9))
+    {
+        return Err(bad(format!(
+            "learner.order holds {bad_number}: not a motif number (a whole number 1..=n)"
+        )));
+    }
+    let order: Vec<i64> = numbers.iter().map(|&v| v as i64).collect();
+    let gamma = field(&s["learner"]["gamma"], "learner.gamma")?;
+    let pathway = wlc::Pathway::from_order(&order)
+        .and_then(wlc::Pathway::require_hamiltonian)
+        .map_err(|e| bad(format!("the learned order {order:?}: {e}")))?;
+    let alpha = wlc::Couplings::teacher(gamma.clone()).map_err(|e| {
+        bad(format!(
+            "the learned γ {gamma:?} is no runnable network ({e}): the learner had not converged"
+        ))
+    })?;
+    cfg.teacher = TeacherInput::Given(TeacherConfig {
+        order: order.iter().map(|&j| j as usize).collect(),
+        pathway,
+        rhythm: TeacherRhythm::Alpha(alpha),
+    });
+    cfg.time_scale_s = s["network"]["time_scale_s"].as_f64().or(cfg.time_scale_s);
+    Ok(cfg)
 }

@@ -25,33 +25,35 @@
 
 pub mod activity;
 pub mod cli;
-pub mod command;
+mod command;
 pub mod config;
-pub mod console;
-pub mod drive;
+mod console;
+mod drive;
 pub mod error;
-pub mod figures;
-pub mod interrupt;
+#[cfg(test)]
+mod figure_layout;
+mod figures;
+mod interrupt;
 pub mod learned;
 pub mod live;
-pub mod lock;
-pub mod logging;
+mod lock;
+mod logging;
 pub mod metrics;
 #[cfg(feature = "microphone")]
-pub mod microphone;
+mod microphone;
 pub mod plan;
 #[cfg(feature = "playback")]
-pub mod playback;
+mod playback;
 pub mod program;
-pub mod recorder;
+mod recorder;
 pub mod registry;
-pub mod report;
-pub mod rhythm;
+mod report;
+mod rhythm;
 pub mod session;
-pub mod staging;
+mod staging;
 pub mod summary;
 pub mod sweep;
-pub mod teacher;
+mod teacher;
 
 pub use engine;
 pub use registry::Registry;

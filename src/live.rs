@@ -34,6 +34,9 @@ pub struct LiveOptions<'a> {
     pub out: Option<&'a Path>,
     /// `--quiet`: no closing lines on standard error.
     pub quiet: bool,
+    /// `--json`: the closing report is the run's summary as one JSON line on standard error
+    /// (standard output carries the commands).
+    pub json: bool,
 }
 
 /// `mimic live`.
@@ -259,7 +262,9 @@ pub fn live_from(
         extra_section: Some(("live", live_json)),
     })?;
     let s = &result.summary;
-    if !opts.quiet
+    if opts.json {
+        crate::console::warn(&serde_json::to_string(s).unwrap_or_default());
+    } else if !opts.quiet
         && let (Some(l), Some(r)) = (&s.learner, &s.rewiring)
     {
         crate::console::warn(&format!(
@@ -408,7 +413,7 @@ impl Commands {
 
     fn finish(&mut self) {
         if let Some(d) = &self.device {
-            let line = format!("{{\"t\": {}, {}}}\n", self.last_t, d.stop());
+            let line = crate::console::json_line(self.last_t, d.stop());
             self.write(&line);
         }
     }
@@ -424,10 +429,13 @@ impl Observer for Commands {
         };
         let fields = match &mut self.device {
             Some(d) => d.command(y),
-            None => format!("\"motif\": {}", wlc::argmax(y) + 1),
+            None => engine::plugin::Fields::from_iter([(
+                "motif".to_string(),
+                (wlc::argmax(y) + 1).into(),
+            )]),
         };
         self.last_t = s.t_s;
-        self.write(&format!("{{\"t\": {}, {fields}}}\n", s.t_s));
+        self.write(&crate::console::json_line(s.t_s, fields));
         let mut r = self.report.lock().unwrap_or_else(|p| p.into_inner());
         if let Some(arrived) = r.pending_arrival.take() {
             r.latency.add(arrived.elapsed());

@@ -18,16 +18,6 @@ impl OutputLock {
     /// Take the lock `.{name}.lock` beside `target`, or say that another mimic holds it.
     /// `flag` names the option the target came from, for the message.
     ///
-    /// ```
-    /// let dir = std::env::temp_dir().join("mimic-doc-lock");
-    /// std::fs::create_dir_all(&dir).unwrap();
-    /// let target = dir.join("sweep.csv");
-    /// let held = mimic::lock::OutputLock::take(&target, "--out").unwrap();
-    /// assert!(mimic::lock::OutputLock::take(&target, "--out").is_err());
-    /// drop(held);
-    /// assert!(mimic::lock::OutputLock::take(&target, "--out").is_ok());
-    /// ```
-    ///
     /// # Errors
     /// Another process holds the lock, or the lock file cannot be made.
     pub fn take(target: &Path, flag: &'static str) -> Result<Self> {
@@ -123,5 +113,21 @@ mod tests {
         assert!(!dir.join(".rows.csv.lock").exists());
         let _ = OutputLock::take(&target, "--out").unwrap();
         let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// The examples of this module's items, run as tests (the module is private, so
+/// rustdoc cannot run them).
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn example_take() {
+        let dir = std::env::temp_dir().join("mimic-doc-lock");
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("sweep.csv");
+        let held = crate::lock::OutputLock::take(&target, "--out").unwrap();
+        assert!(crate::lock::OutputLock::take(&target, "--out").is_err());
+        drop(held);
+        assert!(crate::lock::OutputLock::take(&target, "--out").is_ok());
     }
 }

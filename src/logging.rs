@@ -4,13 +4,19 @@
 //! logs none (its errors are its messages), so the default output is unchanged.
 
 /// Start the logger from `RUST_LOG` (once; later calls do nothing).
-///
-/// ```
-/// mimic::logging::init();
-/// mimic::logging::init();
-/// ```
 pub fn init() {
     let _ = env_logger::Builder::from_env(env_logger::Env::default())
         .format_timestamp_millis()
         .try_init();
+}
+
+/// The examples of this module's items, run as tests (the module is private, so
+/// rustdoc cannot run them).
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn example_init() {
+        crate::logging::init();
+        crate::logging::init();
+    }
 }

@@ -44,17 +44,6 @@ pub const MAX_POINTS: usize = 100_000;
 /// CSV outputs; decimated past [`MAX_POINTS`]), the ranges of x and y over every sample, both
 /// networks' switches, and the timing numbers of the summary computed as the samples pass
 /// (at every output sample, decimated or not).
-///
-/// ```
-/// use engine::{Observer, Sample};
-/// let mut r = mimic::recorder::Recorder::new(2, vec![0.5; 2], vec![0.5; 2], 1.0);
-/// for k in 0..4 {
-///     r.sample(&Sample { index: k, t_s: k as f64, t: k as f64, x: &[0.9, 0.1],
-///         observed: &[0.9, 0.1], sparse: None, y: None, learner: None });
-/// }
-/// assert_eq!(r.teacher.trace.t, vec![0.0, 2.0]);
-/// assert_eq!(r.teacher.max_x, 0.9);
-/// ```
 #[derive(Debug, Clone)]
 pub struct Recorder {
     thin: usize,
@@ -317,5 +306,30 @@ impl Observer for SeriesCsv {
             _ => return,
         }
         self.writer.row(&self.row);
+    }
+}
+
+/// The examples of this module's items, run as tests (the module is private, so
+/// rustdoc cannot run them).
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn example_recorder() {
+        use engine::{Observer, Sample};
+        let mut r = crate::recorder::Recorder::new(2, vec![0.5; 2], vec![0.5; 2], 1.0);
+        for k in 0..4 {
+            r.sample(&Sample {
+                index: k,
+                t_s: k as f64,
+                t: k as f64,
+                x: &[0.9, 0.1],
+                observed: &[0.9, 0.1],
+                sparse: None,
+                y: None,
+                learner: None,
+            });
+        }
+        assert_eq!(r.teacher.trace.t, vec![0.0, 2.0]);
+        assert_eq!(r.teacher.max_x, 0.9);
     }
 }

@@ -52,11 +52,6 @@ fn number(v: f64) -> String {
 }
 
 /// What a picture shows, in the words of the paper's captions (`None` for a backend's own).
-///
-/// ```
-/// assert!(mimic::report::caption("graph.svg").unwrap().contains("Fig. 4"));
-/// assert_eq!(mimic::report::caption("led.svg"), None);
-/// ```
 pub fn caption(file: &str) -> Option<&'static str> {
     Some(match file {
         "activity.svg" => {
@@ -283,5 +278,20 @@ mod tests {
         assert_eq!(number(-0.0), "0");
         assert_eq!(number(f64::NAN), "NaN");
         assert_eq!(or_dash(None::<f64>, number), "—");
+    }
+}
+
+/// The examples of this module's items, run as tests (the module is private, so
+/// rustdoc cannot run them).
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn example_caption() {
+        assert!(
+            crate::report::caption("graph.svg")
+                .unwrap()
+                .contains("Fig. 4")
+        );
+        assert_eq!(crate::report::caption("led.svg"), None);
     }
 }

@@ -232,13 +232,6 @@ pub fn calibrate_value(
 /// On-time against the coupling for a network of `n` neurons with every α_j = α, at 19
 /// values α = 0.05 … 0.95 (paper Fig. 2C): `(α, T)` pairs, T in seconds at `time_scale`.
 /// Values at which the network does not switch are left out.
-///
-/// ```
-/// let curve = mimic::rhythm::on_time_curve(3, 1e-4, 1.0);
-/// assert_eq!(curve.len(), 19);
-/// // The on-time grows with α: the successor escapes the saddle at rate 1 − α.
-/// assert!(curve.windows(2).all(|w| w[1].1 > w[0].1));
-/// ```
 pub fn on_time_curve(n: usize, epsilon: f64, time_scale: f64) -> Vec<(f64, f64)> {
     (1..20)
         .filter_map(|k| {
@@ -250,4 +243,15 @@ pub fn on_time_curve(n: usize, epsilon: f64, time_scale: f64) -> Vec<(f64, f64)>
             Some((a, mean * time_scale))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_on_time_grows_with_alpha() {
+        let curve = super::on_time_curve(3, 1e-4, 1.0);
+        assert_eq!(curve.len(), 19);
+        // The successor escapes the saddle at rate 1 − α.
+        assert!(curve.windows(2).all(|w| w[1].1 > w[0].1));
+    }
 }

@@ -46,40 +46,12 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> MimicError + '_ {
 
 impl Staging {
     /// Check `target`, take its lock, and make the staging folder (returned as the folder to
-    /// write into).
-    ///
-    /// ```
-    /// let dir = std::env::temp_dir().join("mimic-doc-staging").join("run");
-    /// let _ = std::fs::remove_dir_all(&dir);
-    /// let (staging, root) = mimic::staging::Staging::begin(&dir).unwrap();
-    /// std::fs::write(root.join("a.txt"), "new").unwrap();
-    /// assert!(!dir.exists(), "nothing appears before the commit");
-    /// staging.commit().unwrap();
-    /// assert_eq!(std::fs::read_to_string(dir.join("a.txt")).unwrap(), "new");
-    /// ```
+    /// write into), refusing a target that holds one of `inputs` (the config being run or
+    /// rendered, a recording): the run would replace what it reads.
     ///
     /// # Errors
     /// A target that is not a folder mimic wrote; another run writing into it; a folder that
-    /// cannot be made.
-    pub fn begin(target: &Path) -> Result<(Self, PathBuf)> {
-        Self::begin_reading(target, &[])
-    }
-
-    /// [`Staging::begin`], refusing a target that holds one of `inputs` (the config being
-    /// run or rendered, a recording): the run would replace what it reads.
-    ///
-    /// ```
-    /// let dir = std::env::temp_dir().join("mimic-doc-staging-reading");
-    /// std::fs::create_dir_all(&dir).unwrap();
-    /// std::fs::write(dir.join(mimic::staging::MARKER), "mimic\n").unwrap();
-    /// std::fs::write(dir.join("learned.toml"), "").unwrap();
-    /// let input = dir.join("learned.toml");
-    /// let err = mimic::staging::Staging::begin_reading(&dir, &[input.as_path()]).unwrap_err();
-    /// assert!(err.to_string().contains("reads"), "{err}");
-    /// ```
-    ///
-    /// # Errors
-    /// As [`Staging::begin`], and a target holding one of `inputs`.
+    /// cannot be made; a target holding one of `inputs`.
     pub fn begin_reading(target: &Path, inputs: &[&Path]) -> Result<(Self, PathBuf)> {
         check_target(target, inputs)?;
         let name = target
@@ -177,12 +149,6 @@ impl Drop for Staging {
 
 /// What [`Staging::begin_reading`] refuses, checked before any work: a target that is not a
 /// folder, a non-empty folder no mimic run wrote, a folder holding one of `inputs`.
-///
-/// ```
-/// let file = std::env::temp_dir().join("mimic-doc-check-target.txt");
-/// std::fs::write(&file, "precious").unwrap();
-/// assert!(mimic::staging::check_target(&file, &[]).is_err());
-/// ```
 ///
 /// # Errors
 /// The refusal, naming the target and why.
@@ -345,4 +311,38 @@ fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
     std::fs::rename(b, &old)?;
     std::fs::rename(a, b)?;
     std::fs::rename(&old, a)
+}
+
+/// The examples of this module's items, run as tests (the module is private, so
+/// rustdoc cannot run them).
+#[cfg(test)]
+mod examples {
+    #[test]
+    fn example_begin_reading() {
+        let dir = std::env::temp_dir().join("mimic-doc-staging").join("run");
+        let _ = std::fs::remove_dir_all(&dir);
+        let (staging, root) = crate::staging::Staging::begin_reading(&dir, &[]).unwrap();
+        std::fs::write(root.join("a.txt"), "new").unwrap();
+        assert!(!dir.exists(), "nothing appears before the commit");
+        staging.commit().unwrap();
+        assert_eq!(std::fs::read_to_string(dir.join("a.txt")).unwrap(), "new");
+    }
+
+    #[test]
+    fn example_begin_reading_2() {
+        let dir = std::env::temp_dir().join("mimic-doc-staging-reading");
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join(crate::staging::MARKER), "mimic\n").unwrap();
+        std::fs::write(dir.join("learned.toml"), "").unwrap();
+        let input = dir.join("learned.toml");
+        let err = crate::staging::Staging::begin_reading(&dir, &[input.as_path()]).unwrap_err();
+        assert!(err.to_string().contains("reads"), "{err}");
+    }
+
+    #[test]
+    fn example_check_target() {
+        let file = std::env::temp_dir().join("mimic-doc-check-target.txt");
+        std::fs::write(&file, "precious").unwrap();
+        assert!(crate::staging::check_target(&file, &[]).is_err());
+    }
 }

@@ -42,7 +42,8 @@ fn ten_seconds_are_paced_to_one_percent() {
         (field(last, "linear_x"), field(last, "angular_z")),
         (0.0, 0.0)
     );
-    assert!(last.contains("\"motif\": null"), "{last}");
+    let stop: serde_json::Value = serde_json::from_str(last).unwrap();
+    assert!(stop["motif"].is_null(), "{last}");
     let span = (arrivals[499] - arrivals[0]).as_secs_f64();
     assert!(
         (span - 9.98).abs() < 0.0998,

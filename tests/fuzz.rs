@@ -489,7 +489,7 @@ fn mutated_tables_never_panic_and_name_their_file() {
                 2 => mimic::sweep::read_rows(&file, "PART")
                     .map(|_| ())
                     .map_err(|e| e.to_string()),
-                _ => mimic::drive::learned_config(&case_dir, &registry)
+                _ => mimic::learned::learned_config(&case_dir, &registry)
                     .map(|_| ())
                     .map_err(|e| e.to_string()),
             }

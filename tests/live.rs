@@ -74,6 +74,7 @@ fn a_learner_learns_an_activity_stream_through_its_faults() {
             clock: engine::live::LiveClock::Stream,
             out: Some(&out),
             quiet: true,
+            json: false,
         },
         &Registry::default(),
         Box::new(std::io::Cursor::new(text.into_bytes())),
@@ -112,6 +113,7 @@ fn a_stream_unusable_from_the_start_is_refused_with_exit_status_2() {
         clock: engine::live::LiveClock::Stream,
         out: Some(&out),
         quiet: true,
+        json: false,
     };
     let three = "{\"t\": 0, \"x\": [0.9, 0.05, 0.05]}\n".repeat(3);
     let err = live_from(
@@ -206,6 +208,7 @@ fn a_sensor_that_stops_reporting_is_a_gap_on_the_wall_clock() {
             clock: engine::live::LiveClock::Wall,
             out: Some(&out),
             quiet: true,
+            json: false,
         },
         &Registry::default(),
         Box::new(input),
@@ -216,4 +219,46 @@ fn a_sensor_that_stops_reporting_is_a_gap_on_the_wall_clock() {
     let gap = f["longest_gap_s"].as_f64().unwrap();
     assert!((gap - 2.51).abs() < 0.02, "{f}");
     assert_eq!(s["live"]["clock"], "wall");
+}
+
+/// `mimic live --json`: the closing report is the summary, one JSON line on standard error,
+/// while standard output keeps the command stream.
+#[test]
+fn live_json_reports_the_summary_on_standard_error() {
+    use std::io::Write as _;
+    let dir = std::env::temp_dir().join(format!("mimic-live-json-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let cfg = config(
+        &dir,
+        "[network]\nepsilon = 1e-4\n[teacher]\nlive = \"activity\"\nmotifs = 3\n[learner]\nsample_rate_hz = 10\n",
+    );
+    let mut text = String::from("t,x1,x2,x3\n");
+    for (t, x) in teacher_rows(&[1, 3, 2], &[0.3, 0.6, 0.8], 400.0, 10.0) {
+        writeln!(text, "{t},{},{},{}", x[0], x[1], x[2]).unwrap();
+    }
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_mimic"))
+        .args(["live", "--clock", "stream", "--json", "--out"])
+        .arg(dir.join("out"))
+        .arg(&cfg)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || stdin.write_all(text.as_bytes()));
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let report: serde_json::Value = serde_json::from_str(stderr.lines().next().unwrap_or(""))
+        .unwrap_or_else(|e| panic!("{e}: {stderr}"));
+    assert_eq!(
+        report["teacher"]["observed_order"],
+        serde_json::json!([1, 3, 2])
+    );
+    assert!(report["live"].is_object(), "{report}");
+    assert_eq!(report, summary(&dir.join("out")));
+    let first = String::from_utf8_lossy(&out.stdout);
+    let line: serde_json::Value = serde_json::from_str(first.lines().next().unwrap()).unwrap();
+    assert!(line["t"].is_number() && line["motif"].is_number(), "{line}");
 }

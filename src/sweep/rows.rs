@@ -100,7 +100,12 @@ pub fn row_line(job: usize, r: &SweepRow, origin: &Origin) -> String {
 /// A line with another number of fields, a field that does not parse, or a row no sweep can
 /// have made ([`plausible`]).
 pub fn parse_row(line: &str) -> std::result::Result<(usize, SweepRow, Option<Origin>), String> {
-    let cells: Vec<&str> = line.split(',').collect();
+    let cells = engine::table::cells(line)?;
+    parse_cells(&cells.iter().map(String::as_str).collect::<Vec<_>>())
+}
+
+/// A row's cells back into `(job, row, origin)`, as [`parse_row`].
+fn parse_cells(cells: &[&str]) -> std::result::Result<(usize, SweepRow, Option<Origin>), String> {
     if cells.len() != 11 && cells.len() != 9 {
         return Err(format!(
             "has {} fields, expected 11 ({HEADER})",
@@ -220,57 +225,82 @@ pub struct SweepFile {
 /// A file that cannot be read, another header, a line that does not parse (named by line),
 /// or rows of two sweeps.
 pub fn read_rows(path: &Path, flag: &'static str) -> Result<SweepFile> {
-    let text = engine::input::read_text(path, engine::input::TABLE_BYTES)
-        .map_err(|e| MimicError::Flag { flag, message: e })?;
-    let bad = |line: usize, what: String| MimicError::Flag {
-        flag,
-        message: format!("{}:{line}: {what}", path.display()),
-    };
-    let mut lines = text.split_inclusive('\n');
-    let legacy = match lines.next().map(str::trim_end) {
-        Some(HEADER) => false,
-        Some(LEGACY_HEADER) => true,
-        Some(h) => {
-            return Err(bad(
-                1,
-                format!("the header {h:?} is not a sweep's: expected {HEADER:?}"),
-            ));
+    let flagged = |message: String| MimicError::Flag { flag, message };
+    engine::input::check_file(path, engine::input::TABLE_BYTES).map_err(flagged)?;
+    if std::fs::metadata(path).is_ok_and(|m| m.len() == 0) {
+        return Ok(SweepFile::default());
+    }
+    let mut table =
+        engine::table::Table::open(path, engine::input::TABLE_BYTES).map_err(flagged)?;
+    let legacy = match table.header().join(",").as_str() {
+        HEADER => false,
+        LEGACY_HEADER => true,
+        h => {
+            return Err(flagged(format!(
+                "{}:1: the header {h:?} is not a sweep's: expected {HEADER:?}",
+                path.display()
+            )));
         }
-        None => return Ok(SweepFile::default()),
     };
+    // A shard stopped mid-write leaves its last line without a newline: that line is set
+    // aside (and `cut` reported), so rows are taken one behind the reader.
+    let cut = !ends_with_newline(path).map_err(flagged)?;
     let mut file = SweepFile::default();
-    for (k, line) in lines.enumerate() {
-        if !line.ends_with('\n') {
-            file.cut = true;
-            break;
+    let bad = |line: u64, e: String| flagged(format!("{}:{line}: {e}", path.display()));
+    let mut previous: Option<(u64, Vec<String>)> = None;
+    while let Some(row) = table.next_row().map_err(flagged)? {
+        let current = (row.line, row.cells().map(str::to_string).collect());
+        if let Some((line, cells)) = previous.replace(current) {
+            take_row(&mut file, legacy, &cells).map_err(|e| bad(line, e))?;
         }
-        let (job, row, origin) = parse_row(line.trim_end()).map_err(|e| bad(k + 2, e))?;
-        if legacy != origin.is_none() {
-            return Err(bad(
-                k + 2,
-                format!(
-                    "has {} fields where the header has {}",
-                    if legacy { 11 } else { 9 },
-                    if legacy { 9 } else { 11 }
-                ),
-            ));
-        }
-        match (&file.origin, origin) {
-            (Some(first), Some(o)) if *first != o => {
-                return Err(bad(
-                    k + 2,
-                    format!(
-                        "belongs to sweep {} of {} teachers, the rows above to sweep {} of {}: two sweeps in one file",
-                        o.id, o.teachers, first.id, first.teachers
-                    ),
-                ));
-            }
-            (None, Some(o)) => file.origin = Some(o),
-            _ => {}
-        }
-        file.rows.push((job, row));
+    }
+    match previous {
+        Some(_) if cut => file.cut = true,
+        Some((line, cells)) => take_row(&mut file, legacy, &cells).map_err(|e| bad(line, e))?,
+        None => {}
     }
     Ok(file)
+}
+
+/// Whether the file's last byte is a newline.
+fn ends_with_newline(path: &Path) -> std::result::Result<bool, String> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut f =
+        std::fs::File::open(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let mut last = [0u8];
+    f.seek(SeekFrom::End(-1))
+        .and_then(|_| f.read_exact(&mut last))
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    Ok(last[0] == b'\n')
+}
+
+/// One data line into `file`: parsed, of the header's layout, of the sweep of the rows above.
+fn take_row(
+    file: &mut SweepFile,
+    legacy: bool,
+    cells: &[String],
+) -> std::result::Result<(), String> {
+    let cells: Vec<&str> = cells.iter().map(String::as_str).collect();
+    let (job, row, origin) = parse_cells(&cells)?;
+    if legacy != origin.is_none() {
+        return Err(format!(
+            "has {} fields where the header has {}",
+            if legacy { 11 } else { 9 },
+            if legacy { 9 } else { 11 }
+        ));
+    }
+    match (&file.origin, origin) {
+        (Some(first), Some(o)) if *first != o => {
+            return Err(format!(
+                "belongs to sweep {} of {} teachers, the rows above to sweep {} of {}: two sweeps in one file",
+                o.id, o.teachers, first.id, first.teachers
+            ));
+        }
+        (None, Some(o)) => file.origin = Some(o),
+        _ => {}
+    }
+    file.rows.push((job, row));
+    Ok(())
 }
 
 /// `mimic sweep merge`: the parts' rows in the sweep's row order, checked to be one sweep

@@ -40,6 +40,7 @@ pub mod plugin;
 pub mod rhythm;
 pub mod run;
 mod sparse_run;
+pub mod table;
 pub mod teacher;
 pub mod watch;
 

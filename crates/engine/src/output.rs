@@ -95,7 +95,7 @@ pub fn number(v: f64) -> String {
 /// CSV text: a header row and rows of numbers ([`number`]: shortest round-trip form, so the
 /// same run gives the same bytes).
 pub fn csv(header: &[String], rows: impl Iterator<Item = Vec<f64>>) -> String {
-    let mut out = header.join(",");
+    let mut out = crate::table::header_line(header);
     out.push('\n');
     for row in rows {
         let cells: Vec<String> = row.iter().map(|&v| number(v)).collect();
@@ -169,7 +169,7 @@ impl CsvWriter {
             error: None,
             line: String::new(),
         };
-        w.write_line(&header.join(","));
+        w.write_line(&crate::table::header_line(header));
         Ok(w)
     }
 
@@ -186,7 +186,7 @@ impl CsvWriter {
         }
     }
 
-    /// One row, numbers in their shortest round-trip form ([`number`], as [`csv`]). A write
+    /// One row, numbers in their shortest round-trip form ([`number`], as [`csv()`]). A write
     /// error is kept and reported by [`CsvWriter::finish`].
     pub fn row(&mut self, values: &[f64]) {
         use std::fmt::Write as _;

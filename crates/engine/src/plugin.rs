@@ -101,12 +101,12 @@ pub trait LiveDevice {
     /// Ticks per second the device wants.
     fn rate_hz(&self) -> f64;
 
-    /// The command for activity `x`, as the JSON fields of one line (after `"t"`), e.g.
-    /// `"linear_x": 0.1, "angular_z": 0.0, "motif": 3`.
-    fn command(&mut self, x: &[f64]) -> String;
+    /// The command for activity `x`: the JSON fields of one line, written after `"t"`, e.g.
+    /// `{"linear_x": 0.1, "angular_z": 0.0, "motif": 3}`.
+    fn command(&mut self, x: &[f64]) -> Fields;
 
     /// The command that stops the device, sent last (same fields).
-    fn stop(&self) -> String;
+    fn stop(&self) -> Fields;
 
     /// What a camera sees of the device as it is driven (`mimic drive --poses`). Default:
     /// `None`.
@@ -119,8 +119,19 @@ pub trait LiveDevice {
 /// sees at its own frames (the JSON fields of one line after `"t"`), `None` between frames.
 pub trait LiveCamera {
     /// The activity `x` at `t_s`.
-    fn see(&mut self, x: &[f64], t_s: f64) -> Option<String>;
+    fn see(&mut self, x: &[f64], t_s: f64) -> Option<Fields>;
 }
+
+/// The fields of one JSON line of a live device (`mimic drive` writes `"t"` first, then
+/// these in their order).
+///
+/// ```
+/// let mut f = engine::plugin::Fields::new();
+/// f.insert("linear_x".into(), 0.1.into());
+/// f.insert("motif".into(), serde_json::Value::Null);
+/// assert_eq!(serde_json::to_string(&f).unwrap(), r#"{"linear_x":0.1,"motif":null}"#);
+/// ```
+pub type Fields = serde_json::Map<String, serde_json::Value>;
 
 /// What a stage is set up for.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -127,22 +127,28 @@ fn run(
 
 static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
-/// A numeric CSV with a header: column names, row-major values, row count.
+/// A numeric CSV with a header (one a run wrote): column names, row-major values, row count.
+/// A cell that is not a number is an error that names the file, the line and the column.
 fn read_csv(file: &Path) -> PyResult<(Vec<String>, Vec<f64>, usize)> {
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| PyValueError::new_err(format!("{}: {e}", file.display())))?;
-    let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .unwrap_or("")
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let mut values = Vec::new();
-    let mut rows = 0;
-    for line in lines {
-        for cell in line.split(',') {
-            values.push(cell.parse::<f64>().unwrap_or(f64::NAN));
+    let table = |e: String| PyValueError::new_err(e);
+    let mut reader = engine::table::Table::open(file, engine::input::TABLE_BYTES).map_err(table)?;
+    let header = reader.header().to_vec();
+    let (mut values, mut rows) = (Vec::new(), 0);
+    while let Some(row) = reader.next_row().map_err(table)? {
+        if row.len() != header.len() {
+            return Err(table(row.error(&format!(
+                "has {} cells where the header has {}",
+                row.len(),
+                header.len()
+            ))));
+        }
+        for (k, name) in header.iter().enumerate() {
+            // NaN (a missing value) and inf are a run's own words: kept.
+            let cell = row.cell(k);
+            let v = cell
+                .parse::<f64>()
+                .map_err(|_| table(row.error(&format!("{name} = {cell:?} is not a number"))))?;
+            values.push(v);
         }
         rows += 1;
     }

@@ -56,14 +56,8 @@ const RECOGNITION_HALF_WINDOW_S: f64 = 1.0;
 /// does not advance evenly; each names the file and the line.
 pub fn read_path(path: &Path) -> Result<SampledPath, String> {
     let name = path.display();
-    let text = engine::input::read_text(path, engine::input::TABLE_BYTES)?;
-    let mut lines = text.lines();
-    let head: Vec<&str> = lines
-        .next()
-        .unwrap_or("")
-        .split(',')
-        .map(str::trim)
-        .collect();
+    let mut table = engine::table::Table::open(path, engine::input::TABLE_BYTES)?;
+    let head = table.header().to_vec();
     if !(head.len() >= 3
         && head[..3] == ["t", "x", "y"]
         && (head.len() == 3 || head[3..] == ["heading"]))
@@ -75,30 +69,22 @@ pub fn read_path(path: &Path) -> Result<SampledPath, String> {
     }
     let columns = head.len();
     let (mut t, mut pts) = (Vec::new(), Vec::new());
-    for (k, line) in lines.enumerate() {
-        let line_no = k + 2;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        if cells.len() != columns {
-            return Err(format!(
-                "{name}:{line_no}: has {} columns, expected {columns} ({})",
-                cells.len(),
+    while let Some(row) = table.next_row()? {
+        let line_no = row.line;
+        if row.len() != columns {
+            return Err(row.error(&format!(
+                "has {} columns, expected {columns} ({})",
+                row.len(),
                 head.join(",")
-            ));
+            )));
         }
         let mut v = [0.0; 3];
-        for (c, cell) in cells.iter().take(3).enumerate() {
-            v[c] = match cell.parse::<f64>() {
-                Ok(x) if x.is_finite() => x,
-                _ => {
-                    return Err(format!(
-                        "{name}:{line_no}: {} = {cell:?} is not a finite number",
-                        head[c]
-                    ));
-                }
-            };
+        for (c, value) in v.iter_mut().enumerate() {
+            *value = row.number(c, &head[c])?;
+        }
+        if columns == 4 {
+            // Not used (the heading is read off the path), but a bad one is a bad file.
+            row.number(3, "heading")?;
         }
         if let Some(&prev) = t.last() {
             if v[0] <= prev {

@@ -9,12 +9,13 @@ use crate::robot::{PathSample, Robot};
 use crate::units::{Meters, Radians};
 use engine::plot::{Chart, Series, color, escape};
 use engine::plugin::{
-    Backend, HeardRecording, LiveDevice, Plugin, RunFacts, Section, Stage, StageSetup,
+    Backend, Fields, HeardRecording, LiveDevice, Plugin, RunFacts, Section, Stage, StageSetup,
 };
 use engine::{OutputDir, WriteError, csv};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
+use serde_json::Value;
 use std::fmt::Write;
 use std::path::Path;
 use wlc::{DynMotifs, Motifs};
@@ -100,7 +101,7 @@ struct LiveCameraView {
 }
 
 impl engine::plugin::LiveCamera for LiveCameraView {
-    fn see(&mut self, x: &[f64], t_s: f64) -> Option<String> {
+    fn see(&mut self, x: &[f64], t_s: f64) -> Option<Fields> {
         let dt = t_s - self.last_t;
         self.last_t = t_s;
         let (cmd, _) = self.robot.command_for(x);
@@ -124,12 +125,11 @@ impl engine::plugin::LiveCamera for LiveCameraView {
             engine::normal(&mut self.rng) * self.noise_m,
             engine::normal(&mut self.rng) * self.noise_m,
         );
-        Some(format!(
-            "\"x\": {}, \"y\": {}, \"heading\": {}",
-            json_number(self.pose.0 + nx),
-            json_number(self.pose.1 + ny),
-            json_number(self.pose.2)
-        ))
+        Some(fields([
+            ("x", (self.pose.0 + nx).into()),
+            ("y", (self.pose.1 + ny).into()),
+            ("heading", self.pose.2.into()),
+        ]))
     }
 }
 
@@ -138,19 +138,22 @@ impl LiveDevice for LiveRobot {
         wlc::Motifs::sample_rate_hz(&self.robot)
     }
 
-    fn command(&mut self, x: &[f64]) -> String {
+    fn command(&mut self, x: &[f64]) -> Fields {
         let (cmd, motif) = self.robot.command_for(x);
         let (v, w) = crate::twist(&cmd);
-        format!(
-            "\"linear_x\": {}, \"angular_z\": {}, \"motif\": {}",
-            json_number(v),
-            json_number(w),
-            motif + 1
-        )
+        fields([
+            ("linear_x", v.into()),
+            ("angular_z", w.into()),
+            ("motif", (motif + 1).into()),
+        ])
     }
 
-    fn stop(&self) -> String {
-        "\"linear_x\": 0.0, \"angular_z\": 0.0, \"motif\": null".into()
+    fn stop(&self) -> Fields {
+        fields([
+            ("linear_x", 0.0.into()),
+            ("angular_z", 0.0.into()),
+            ("motif", Value::Null),
+        ])
     }
 
     fn camera(&self) -> Option<Box<dyn engine::plugin::LiveCamera>> {
@@ -167,9 +170,9 @@ impl LiveDevice for LiveRobot {
     }
 }
 
-/// A finite number as JSON (shortest round trip, always with a decimal point or exponent).
-fn json_number(v: f64) -> String {
-    serde_json::Number::from_f64(v).map_or_else(|| "null".into(), |n| n.to_string())
+/// A line's fields in the order given (a number that is not finite becomes `null`).
+fn fields<const N: usize>(pairs: [(&str, Value); N]) -> Fields {
+    pairs.into_iter().map(|(k, v)| (k.to_string(), v)).collect()
 }
 
 /// The two robots of a run: the teacher's and, with a learner, the learner's.

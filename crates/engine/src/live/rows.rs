@@ -74,13 +74,13 @@ impl RowReader {
                 line.chars().take(40).collect::<String>()
             ));
         }
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let cells = crate::table::cells(line)?;
         let Some(header) = &self.header else {
             if cells.iter().all(|c| c.parse::<f64>().is_err()) {
-                if !cells.contains(&"t") {
+                if !cells.iter().any(|c| c == "t") {
                     return Err(format!("the header {line:?} has no column t (the time, s)"));
                 }
-                self.header = Some(cells.iter().map(|c| c.to_string()).collect());
+                self.header = Some(cells);
                 return Ok(None);
             }
             return Err("a CSV row before any header line (e.g. t,x,y)".into());

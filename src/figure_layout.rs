@@ -1,11 +1,11 @@
-//! The layout of every picture at every network size a user meets (n = 3 … 50): each text
+//! (Tests.) The layout of every picture at every network size a user meets (n = 3 … 50): each text
 //! inside the picture, no two legend entries on top of each other, no legend over a plot, no
 //! caption over a node (`engine::layout::check`). The data is synthetic but shaped like a
 //! run's: WLC-like switching, γ that dips far below 0 while rewiring, a learner that overshoots.
 
+use crate::figures::{self, TimeUnit};
+use crate::recorder::Recording;
 use learning::{IterationReport, Phase};
-use mimic::figures::{self, TimeUnit};
-use mimic::recorder::Recording;
 use wlc::Switch;
 
 const SIZES: [usize; 6] = [3, 6, 13, 25, 40, 50];
