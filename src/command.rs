@@ -63,6 +63,7 @@ pub fn run_command_with(path: &Path, flags: &RunFlags, registry: &Registry) -> R
         teacher_only: flags.teacher_only,
         interrupt: Some(interrupt),
         allow_large: flags.allow_large,
+        discard_interrupted: false,
     };
     let result = run_observed(&cfg, &folder, &options, &mut [])?;
     if json {

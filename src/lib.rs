@@ -33,7 +33,7 @@ pub mod error;
 #[cfg(test)]
 mod figure_layout;
 mod figures;
-mod interrupt;
+pub mod interrupt;
 pub mod learned;
 pub mod live;
 mod lock;

@@ -215,6 +215,9 @@ pub fn calibrate_value(
         wlc::WlcError::UnreachableDuration { .. } | wlc::WlcError::CalibrationFailed { .. } => {
             flag_err("--durations")(e)
         }
+        // Too many motifs for this ε: the network settles instead of switching (a bad flag,
+        // as in `durations`).
+        wlc::WlcError::NoSwitching { .. } => flag_err("--epsilon")(e),
         other => other.into(),
     })?;
     Ok(serde_json::json!({

@@ -3,7 +3,7 @@
 //! `report.html`).
 
 use crate::config::{Config, LearnerSection, Prepared};
-use crate::error::Result;
+use crate::error::{MimicError, Result};
 use crate::figures::{self, TimeUnit};
 use crate::recorder::{Progress, Recorder, Series, SeriesCsv};
 use crate::staging::Staging;
@@ -39,6 +39,10 @@ pub struct RunOptions {
     pub interrupt: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     /// Run past the work and output limits of [`crate::plan`].
     pub allow_large: bool,
+    /// A run stopped by `interrupt` writes nothing and ends in
+    /// [`MimicError::InterruptedBefore`] (a caller that would throw the outputs away: the
+    /// Python package without `out=`), instead of writing what ran.
+    pub discard_interrupted: bool,
 }
 
 /// Where a config's outputs go: the flag, else `run.out`, else `out/<name>/`.
@@ -169,6 +173,12 @@ pub fn run_observed(
         outcome.t_end_s,
         outcome.samples
     );
+    if options.discard_interrupted && outcome.stop == engine::StopReason::Interrupted {
+        // The staging folder goes with `staging`; nothing reaches `out`.
+        return Err(MimicError::InterruptedBefore {
+            step: "running (nothing kept: the outputs were not asked for)",
+        });
+    }
     finish_run(Finish {
         cfg,
         prepared: &prepared,

@@ -254,9 +254,54 @@ pub fn teachers(opts: &SweepOptions) -> Vec<(usize, u64)> {
 /// # Errors
 /// Bad options or a failed teacher.
 pub fn sweep(opts: &SweepOptions) -> Result<Vec<SweepRow>> {
+    let never = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    sweep_stopping(opts, &never).map(|(rows, _)| rows)
+}
+
+/// [`sweep`] that stops once `stop` is raised: a teacher under way stops at its next sample
+/// and its row is dropped, no other starts. Returns the rows finished, in row order, and
+/// whether the sweep stopped before every teacher was done.
+///
+/// ```
+/// use std::sync::{Arc, atomic::AtomicBool};
+/// let opts = mimic::sweep::SweepOptions { sizes: vec![3], count: 2, seed: 1,
+///     alpha_range: (0.1, 0.9), epsilon: 1e-4, dt: 0.1, progress: false,
+///     integration: wlc::Integration::Auto };
+/// let (rows, stopped) = mimic::sweep::sweep_stopping(&opts, &Arc::new(AtomicBool::new(true))).unwrap();
+/// assert!(rows.is_empty() && stopped);
+/// ```
+///
+/// # Errors
+/// As [`sweep`].
+pub fn sweep_stopping(
+    opts: &SweepOptions,
+    stop: &std::sync::Arc<std::sync::atomic::AtomicBool>,
+) -> Result<(Vec<SweepRow>, bool)> {
+    use std::sync::atomic::Ordering;
     check(opts)?;
     let jobs = teachers(opts);
-    run_all(opts, jobs)
+    let bar = progress_bar(opts.progress, jobs.len());
+    let pipeline = pipelined(jobs.len());
+    let rows: Result<Vec<Option<SweepRow>>> = jobs
+        .par_iter()
+        .map(|&(n, seed)| {
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+            let flag = engine::watch::StopFlag(Some(stop.clone()));
+            let row = one_teacher_stopping(n, seed, opts, pipeline, flag);
+            bar.inc(1);
+            // A row cut short by the flag is no row.
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+            row.map(Some)
+        })
+        .collect();
+    bar.finish_and_clear();
+    let rows: Vec<SweepRow> = rows?.into_iter().flatten().collect();
+    let stopped = rows.len() < jobs.len();
+    Ok((rows, stopped))
 }
 
 /// Check a sweep's options: the ranges `mimic sweep`'s flags allow.
@@ -268,7 +313,9 @@ pub fn check(opts: &SweepOptions) -> Result<()> {
     if !(lo > 0.0 && hi < 1.0 && lo < hi) {
         return Err(MimicError::Flag {
             flag: "--alpha-min/--alpha-max",
-            message: format!("({lo}, {hi}) is out of range: allowed 0 < alpha-min < alpha-max < 1"),
+            message: format!(
+                "({lo}, {hi}) is out of range: allowed 0 < --alpha-min < --alpha-max < 1"
+            ),
         });
     }
     if let Some(&n) = opts.sizes.iter().find(|&&n| n < 3) {
@@ -318,20 +365,6 @@ pub fn check(opts: &SweepOptions) -> Result<()> {
         });
     }
     Ok(())
-}
-
-fn run_all(opts: &SweepOptions, jobs: Vec<(usize, u64)>) -> Result<Vec<SweepRow>> {
-    let bar = progress_bar(opts.progress, jobs.len());
-    let rows: Result<Vec<SweepRow>> = jobs
-        .par_iter()
-        .map(|&(n, seed)| {
-            let r = one_teacher_with(n, seed, opts, pipelined(jobs.len()));
-            bar.inc(1);
-            r
-        })
-        .collect();
-    bar.finish_and_clear();
-    rows
 }
 
 /// The CSV of a whole sweep, one row per teacher in row order (the bytes `mimic sweep` writes

@@ -9,6 +9,7 @@
 
 /// The least-squares fit of one edge over one interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EdgeFit {
     /// e_j(δ*) of paper eq. 20: half the mean squared residual of γ_j against δ1 + δ2 f_j.
     pub residual: f64,
@@ -41,6 +42,7 @@ pub struct EdgeFit {
 /// assert!((fit.intercept - 0.2).abs() < 1e-9);
 /// ```
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EdgeRegression {
     weight: f64,
     shift: Vec<f64>,
@@ -242,6 +244,7 @@ use crate::NoiseModel;
 /// threshold to `NOISE_FACTOR · n · ŝ²` with ŝ estimated from the observations themselves
 /// ([`NoiseFloor`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EdgeCriterion {
     /// Smallest threshold used: the noise-free decision level.
     pub threshold: f64,
@@ -320,6 +323,7 @@ impl Default for EdgeCriterion {
 /// assert!(e[2] > 0.5e-4 && e[0] > 0.5e-4);
 /// ```
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ExpectedResidual {
     time: f64,
     direct: Vec<f64>,
@@ -424,6 +428,7 @@ impl ExpectedResidual {
 /// assert!(s > 0.7e-3 && s < 1.3e-3, "{s}");
 /// ```
 #[derive(Debug, Clone, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NoiseFloor {
     history: Vec<Vec<f64>>,
     values: Vec<f64>,

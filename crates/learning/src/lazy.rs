@@ -54,6 +54,7 @@ const fn pair(a: usize, b: usize) -> usize {
 
 /// Running sums over the interval, shared by all edges.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Sums {
     /// `Z_q`: the increments summed.
     z: [f64; BASIS],
@@ -141,6 +142,7 @@ impl Sums {
 /// One edge's coefficients on the basis: `π` of `p = x_i x_j` on the `v`s, `κ` of
 /// `G − x_i'` on all nine.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Coefficients {
     pi: [f64; 6],
     kappa: [f64; BASIS],
@@ -179,6 +181,7 @@ impl Coefficients {
 
 /// What a quiescent run did to one edge.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Run {
     /// γ at the run's end.
     pub gamma: f64,

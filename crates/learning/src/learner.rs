@@ -10,6 +10,7 @@ use wlc::{Couplings, Network, Pathway, SparseSample, WlcError};
 
 /// Where the learner is in algorithm S0–S2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Phase {
     /// Before the first onset of the reference neuron: timing rule running, no decision yet.
     Warmup,
@@ -39,6 +40,7 @@ pub enum Phase {
 /// The learner's own network y(t) (its behaviour) is not part of the learner: the run engine
 /// integrates it from [`Learner::sigma`] and [`Learner::gamma`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LearnerConfig {
     /// ε of the learner's network.
     pub epsilon: f64,
@@ -74,6 +76,7 @@ impl LearnerConfig {
 
 /// What one finished interval taught the learner (one entry of the event log).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct IterationReport {
     /// The S1 iteration (1-based); in S2 the number of the tuning period after the last one.
     pub iteration: usize,
@@ -117,6 +120,7 @@ pub struct IterationReport {
 /// assert!((learner.gamma()[0] - 0.2).abs() < 1e-3);
 /// ```
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Learner {
     config: LearnerConfig,
     phase: Phase,
@@ -139,7 +143,12 @@ pub struct Learner {
     noise_sd: f64,
     converged_at: Option<f64>,
     threshold: f64,
-    // Set by the first active-set sample; then full vectors are refused.
+    // Set by the first active-set sample; then full vectors are refused. Not serialized: a
+    // learner fed active-set samples refuses to be (see `no_sparse`).
+    #[cfg_attr(
+        feature = "serde",
+        serde(serialize_with = "no_sparse", deserialize_with = "none_sparse")
+    )]
     sparse: Option<Box<SparseState>>,
     dense_seen: bool,
     // The sensor: its noise estimated from the readings, the model in force, a true edge's
@@ -150,6 +159,7 @@ pub struct Learner {
 
 /// What the learner keeps of the sensor (see [`crate::noise`]).
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct SensorState {
     estimator: NoiseEstimator,
     model: NoiseModel,
@@ -670,17 +680,25 @@ impl Learner {
         if stalled_twice
             && self.sensor.model.is_noisy()
             && matches!(self.phase, Phase::Rewiring { .. })
-            && let Some(j) = (0..fits.len())
-                .filter(|&j| self.confirmed[j])
-                .max_by(|&a, &b| {
-                    let ratio = |j: usize| fits[j].residual / self.sensor.thresholds[j];
-                    ratio(a).total_cmp(&ratio(b))
-                })
+            && let Some(j) = nearest_threshold(
+                &fits,
+                &self.sensor.thresholds,
+                (0..fits.len()).filter(|&j| self.confirmed[j]),
+            )
         {
             self.confirmed[j] = false;
-            confirmed_before.retain(|e| e.0 != j);
-            wrong.push((j, sigma[j]));
-            omega.push(j);
+            release(j, &sigma, &mut confirmed_before, &mut wrong, &mut omega);
+        }
+        // Every edge holding yet no single cycle through all motifs cannot be the teacher's
+        // wiring (Theorem 2: it is one cycle): one edge was misjudged (noise). The confirmed
+        // edge nearest its threshold goes back into the shift, so that tuning — and a learned
+        // order — always mean one cycle. Exact observations never get here.
+        if omega.is_empty()
+            && !Pathway::from_successors(sigma.clone()).is_ok_and(|p| p.is_hamiltonian())
+            && let Some(j) = nearest_threshold(&fits, &self.sensor.thresholds, 0..fits.len())
+        {
+            self.confirmed[j] = false;
+            release(j, &sigma, &mut confirmed_before, &mut wrong, &mut omega);
         }
         let iteration = match self.phase {
             Phase::Rewiring { iteration } => iteration,
@@ -735,6 +753,56 @@ impl Learner {
         self.regression.start(&gamma);
         Some(report)
     }
+}
+
+/// The sparse state as serialized: nothing, or an error when there is one (its constants are
+/// shared with the teacher's solver and are not the learner's to write).
+#[cfg(feature = "serde")]
+fn no_sparse<S: serde::Serializer>(
+    sparse: &Option<Box<SparseState>>,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    use serde::Serialize;
+    match sparse {
+        Some(_) => Err(serde::ser::Error::custom(
+            "a learner fed active-set samples (observe_sparse) cannot be serialized",
+        )),
+        None => Option::<()>::None.serialize(s),
+    }
+}
+
+#[cfg(feature = "serde")]
+fn none_sparse<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Option<Box<SparseState>>, D::Error> {
+    use serde::Deserialize;
+    Option::<()>::deserialize(d).map(|_| None)
+}
+
+/// Among `edges`, the one whose residual is nearest its threshold (the largest
+/// residual / threshold): the likeliest to have been misjudged.
+fn nearest_threshold(
+    fits: &[EdgeFit],
+    thresholds: &[f64],
+    edges: impl Iterator<Item = usize>,
+) -> Option<usize> {
+    edges.max_by(|&a, &b| {
+        let ratio = |j: usize| fits[j].residual / thresholds[j];
+        ratio(a).total_cmp(&ratio(b))
+    })
+}
+
+/// Put edge `j` back into the shift: no longer confirmed, wrong, its neuron in Ω.
+fn release(
+    j: usize,
+    sigma: &[usize],
+    confirmed_before: &mut Vec<(usize, usize)>,
+    wrong: &mut Vec<(usize, usize)>,
+    omega: &mut Vec<usize>,
+) {
+    confirmed_before.retain(|e| e.0 != j);
+    wrong.push((j, sigma[j]));
+    omega.push(j);
 }
 
 /// A sample's members in range and every number finite.

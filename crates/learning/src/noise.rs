@@ -44,6 +44,7 @@ const KEEP: usize = 8192;
 /// assert!((m.sd(0.0) - 0.01).abs() < 1e-15);
 /// ```
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NoiseModel {
     /// a: the standard deviation at x = 0, quantisation included.
     pub additive: f64,
@@ -138,6 +139,7 @@ impl NoiseModel {
 /// assert!(!m.clipped);
 /// ```
 #[derive(Debug, Clone, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NoiseEstimator {
     last: Vec<[f64; 3]>,
     samples: usize,
@@ -294,6 +296,7 @@ fn top3(x: &[f64]) -> [usize; 3] {
 /// A bounded sample of a stream: every `stride`-th value, the stride doubling whenever
 /// [`KEEP`] values are held.
 #[derive(Debug, Clone, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Thinned {
     values: Vec<f64>,
     stride: usize,

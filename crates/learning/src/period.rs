@@ -10,6 +10,7 @@ use std::collections::VecDeque;
 
 /// A confirmed change of winner.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Onset {
     /// Interpolated crossing time (model units).
     pub t: f64,
@@ -30,6 +31,7 @@ pub struct Onset {
 /// assert!((on.t - 0.5).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OnsetDetector<F = Vec<f64>> {
     margin: f64,
     winner: Option<usize>,

@@ -26,6 +26,7 @@
 /// assert_eq!(r.sigma(), &[3, 2, 0, 1]);
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Rewiring {
     sigma: Vec<usize>,
     rank: Vec<usize>,

@@ -129,6 +129,7 @@ fn add_noise_bias(noise: Option<&(crate::NoiseModel, Option<f64>)>, xs: &[f64], 
 
 /// One edge's terms at one sample: `x_σ(j)`, `p_j` and `G_σ(j)`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct EdgeEnd {
     pub successor_x: f64,
     pub p: f64,
@@ -147,6 +148,7 @@ pub(crate) struct EdgeEnd {
 /// assert!(rule.gamma().iter().all(|g| g.is_finite()));
 /// ```
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TimingRule {
     gamma: Vec<f64>,
     epsilon: f64,

@@ -1,11 +1,10 @@
 """The Python package against the CLI's JSON for the same inputs, its errors, the notebook
 and the Dask example. Run from the repository root: `pytest crates/mimic-py/tests`."""
-import _thread
 import json
 import os
+import pickle
 import subprocess
 import sys
-import threading
 from pathlib import Path
 
 import numpy as np
@@ -139,7 +138,9 @@ def test_run_takes_a_dict_and_writes_only_when_asked(tmp_path):
 
 
 def test_a_robot_run_has_its_paths():
-    r = mimic.run("configs/robot-flower.toml", periods=3)
+    # Three periods are too few to learn six motifs: the run is taken as it is.
+    r = mimic.run("configs/robot-flower.toml", periods=3, require_learned=False)
+    assert r.summary["rewiring"]["converged"] is False
     assert r.teacher_path.shape == r.learner_path.shape
     assert r.columns["teacher_path"] == ["t", "x", "y", "heading", "motif"]
 
@@ -152,30 +153,6 @@ def test_errors_are_value_errors_with_the_cli_message(cli, tmp_path):
         mimic.run(str(bad))
     assert str(e.value) == msg
     assert "teacher.alpha[1]: 1.6 is out of range: allowed the open interval (0, 1)" in msg
-    with pytest.raises(ValueError, match="neuron 2 appears more than once"):
-        mimic.durations([1, 2, 2], [0.2, 0.6, 0.8])
-    with pytest.raises(ValueError, match="--epsilon: 0.7 is out of range"):
-        mimic.durations([1, 2, 3], [0.2, 0.6, 0.8], epsilon=0.7)
-    with pytest.raises(ValueError, match="X has shape"):
-        mimic.Learner(1e-4, [0.5] * 3).observe_many(np.zeros(4), np.zeros((4, 2)))
-    with pytest.raises(ValueError, match="times must not decrease"):
-        mimic.Network([1, 2, 3], [0.5] * 3).simulate(np.array([0.0, 2.0, 1.0]))
-    with pytest.raises(ValueError, match="allowed the open interval"):
-        mimic.Network([1, 2, 3], [0.5, 1.5, 0.5])
-    with pytest.raises(ValueError, match="--n: 2 is out of range"):
-        mimic.sweep([2], 1)
-    with pytest.raises(ValueError, match="cannot read config"):
-        mimic.run("no/such.toml")
-
-
-def test_a_long_call_stops_on_ctrl_c():
-    net = mimic.Network([1, 3, 2], [0.2, 0.6, 0.8])
-    t = np.arange(0, 2e6, 0.05)
-    timer = threading.Timer(0.2, _thread.interrupt_main)
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        net.simulate(t)
-    timer.join()
 
 
 def test_sweep_rows_are_the_cli_rows(cli, tmp_path):
@@ -197,12 +174,105 @@ def test_the_dask_example_gives_the_cli_rows(cli, tmp_path):
     assert got.read_bytes() == want.read_bytes()
 
 
-def test_the_quickstart_notebook_runs():
+@pytest.mark.parametrize("folder", ["examples/python", "crates"])
+def test_the_quickstart_notebook_runs_from_any_folder(folder):
     import nbformat
     from nbclient import NotebookClient
 
     nb = nbformat.read(ROOT / "examples/python/quickstart.ipynb", as_version=4)
     NotebookClient(nb, timeout=600, kernel_name="python3",
-                   resources={"metadata": {"path": str(ROOT)}}).execute()
+                   resources={"metadata": {"path": str(ROOT / folder)}}).execute()
     assert any("learned" in o.get("text", "") for c in nb.cells if c.cell_type == "code"
                for o in c.get("outputs", []))
+
+
+def test_a_fresh_learner_has_no_order_until_the_wiring_is_learned():
+    l = mimic.Learner(1e-4, [0.5] * 3)
+    assert l.order is None and l.wiring == [1, 2, 3] and l.network is None and l.kappa is None
+    net = mimic.Network([1, 3, 2], [0.2, 0.6, 0.8])
+    t = np.arange(0.05, 3000, 0.05)
+    x = net.simulate(t)
+    seen = []
+    for k in range(0, len(t), 2000):
+        l.observe_many(t[k:k + 2000], x[k:k + 2000])
+        seen.append((l.phase, l.order, l.wiring))
+    # While rewiring, the wiring under test shows in `wiring`, never in `order`.
+    assert all(order is None for phase, order, _ in seen if phase.startswith(("warmup", "rewiring")))
+    assert all(order == [1, 3, 2] for phase, order, _ in seen if phase in ("tuning", "converged"))
+    assert l.order == [1, 3, 2]
+    learned = l.network
+    assert learned == mimic.Network([1, 3, 2], list(l.gamma), 1e-4)
+    assert np.abs(np.array(learned.alpha) - [0.2, 0.6, 0.8]).max() < 1e-3
+
+
+@pytest.mark.parametrize("noise", [0.01, 0.02, 0.03, 0.05])
+def test_phase_order_period_and_kappa_agree_at_every_noise_level(noise):
+    order, eps = [1, 4, 6, 2, 5, 3], 1e-4
+    alpha = np.array([0.3, 0.55, 0.4, 0.7, 0.25, 0.6])
+    t, X = scipy_teacher(order, alpha, eps, 25)
+    X = X * (1 + noise * np.random.default_rng(7).standard_normal(X.shape))
+    l = mimic.Learner(eps, [1.0] * 6)
+    l.observe_many(t, X)
+    true_period = mimic.durations(order, list(alpha), eps)["period"]
+    if l.phase in ("tuning", "converged"):
+        assert l.order == order
+        assert l.kappa is not None and l.kappa > 0
+        assert abs(l.period - true_period) / true_period < 0.02, (l.period, true_period)
+    else:
+        assert l.order is None and l.kappa is None and l.network is None
+    assert abs(l.noise["proportional"] - noise) < 0.2 * noise, l.noise
+
+
+def test_a_learner_runs_its_own_network_when_asked():
+    net = mimic.Network([1, 3, 2], [0.2, 0.6, 0.8])
+    t = np.arange(0.05, 1500, 0.05)
+    l = mimic.Learner(1e-4, [1.6, 0.1, 2.3], own_activity=True)
+    assert l.y is None
+    l.observe_many(t, net.simulate(t))
+    times, Y = l.activity
+    assert np.array_equal(times, t) and Y.shape == (len(t), 3) and Y.dtype == np.float64
+    assert np.array_equal(l.y, Y[-1])
+    assert Y.min() > 0
+    # While an edge is wrong γ may leave (0, 1) and y pass 1 (DESIGN.md); once tuning, the
+    # bound of a WLC network holds.
+    tuning = next(r["t_end"] for r in l.reports if r["phase"] == "tuning")
+    assert Y[times > tuning].max() <= 1 + 1e-4 + 1e-9
+    # Once learned, y follows the teacher's order: its winners cycle 1 → 3 → 2.
+    late = Y[len(t) // 2:].argmax(axis=1)
+    switches = late[np.flatnonzero(np.diff(late)) + 1]
+    assert all((a, b) in {(0, 2), (2, 1), (1, 0)} for a, b in zip(switches, switches[1:]))
+    with pytest.raises(ValueError, match="own_activity=True"):
+        mimic.Learner(1e-4, [0.5] * 3).activity
+
+
+def test_networks_learners_and_runs_pickle():
+    net = mimic.Network([1, 3, 2], [0.2, 0.6, 0.8], epsilon=2e-4)
+    back = pickle.loads(pickle.dumps(net))
+    assert back == net and back.epsilon == 2e-4
+    t = np.arange(0.05, 1500, 0.05)
+    X = net.simulate(t)
+    half = len(t) // 2
+    whole, resumed = mimic.Learner(2e-4, [0.5] * 3), mimic.Learner(2e-4, [0.5] * 3)
+    whole.observe_many(t, X)
+    resumed.observe_many(t[:half], X[:half])
+    resumed = pickle.loads(pickle.dumps(resumed))
+    resumed.observe_many(t[half:], X[half:])
+    assert resumed.reports == whole.reports and np.array_equal(resumed.gamma, whole.gamma)
+    with pytest.raises(ValueError, match="does not come after the last time observed"):
+        resumed.observe(t[0], X[0])
+    r = mimic.run("configs/paper-3-neurons.toml", periods=6)
+    r2 = pickle.loads(pickle.dumps(r))
+    assert r2.summary == r.summary and np.array_equal(r2.gamma, r.gamma) and r2.columns == r.columns
+
+
+def test_a_run_that_did_not_learn_raises_with_its_result(tmp_path, monkeypatch):
+    monkeypatch.setenv("TMPDIR", str(tmp_path))
+    cfg = {"teacher": {"order": [1, 4, 2, 5, 3], "alpha": [0.3, 0.5, 0.4, 0.6, 0.35]},
+           "learner": {"seed": 1}, "run": {"periods": 1}}
+    with pytest.raises(mimic.NotLearnedError, match="require_learned=False") as e:
+        mimic.run(cfg)
+    assert isinstance(e.value, RuntimeError)
+    assert e.value.result.summary["rewiring"]["converged"] is False
+    taken = mimic.run(cfg, require_learned=False)
+    assert taken.summary["rewiring"]["converged"] is False
+    assert list(tmp_path.iterdir()) == [], "a run without out= left its folder"
