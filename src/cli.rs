@@ -417,7 +417,8 @@ fn check_command(
                 "period_s": t.period_s(),
                 "durations_s": t.durations.seconds(t.time_scale_s),
             },
-            "time_unit": if cfg.time_scale_s.is_some() { "s" } else { "model units (1 s each)" },
+            // As `summary.json`'s `network.time_unit`: the unit of every `_s` value here.
+            "time_unit": crate::session::time_unit(&cfg, &plan.prepared).short(),
         });
         crate::console::outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default())
     } else {

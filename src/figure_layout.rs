@@ -94,6 +94,7 @@ fn every_picture_is_laid_out_cleanly_from_3_to_50_neurons() {
                     &gamma,
                     &alpha,
                     Some(0.05),
+                    2.0 * n as f64,
                     (&teacher, &learner),
                     unit,
                 ),

@@ -17,6 +17,10 @@ pub struct Recording {
     pub max_x: f64,
     /// Smallest activity seen (> 0 by construction of the log-coordinate integrator).
     pub min_x: f64,
+    /// Per kept sample (aligned with `trace.t`), each neuron's (smallest, largest) value over
+    /// every sample it stands for — those since the kept sample before — so that a picture
+    /// draws the spikes that fall between kept samples. Empty when not tracked.
+    pub envelope: Vec<Vec<(f64, f64)>>,
 }
 
 impl Recording {
@@ -33,6 +37,50 @@ impl Recording {
             self.max_x = self.max_x.max(v);
             self.min_x = self.min_x.min(v);
         }
+    }
+
+    /// Neuron `j`'s points for a picture: each kept sample's smallest and largest value (in
+    /// time order of neither, one slot is too short to matter) when the envelope is tracked,
+    /// else the samples themselves.
+    pub fn drawn(&self, j: usize) -> Vec<(f64, f64)> {
+        if self.envelope.len() != self.trace.t.len() {
+            return self
+                .trace
+                .t
+                .iter()
+                .zip(&self.trace.x)
+                .map(|(&t, x)| (t, x[j]))
+                .collect();
+        }
+        let mut out = Vec::with_capacity(2 * self.trace.t.len());
+        for (&t, slot) in self.trace.t.iter().zip(&self.envelope) {
+            let (lo, hi) = slot[j];
+            out.push((t, lo));
+            if hi != lo {
+                out.push((t, hi));
+            }
+        }
+        out
+    }
+}
+
+/// Each component's (smallest, largest) value over the samples since the last kept one.
+#[derive(Debug, Clone, Default)]
+struct Slot(Vec<(f64, f64)>);
+
+impl Slot {
+    fn widen(&mut self, x: &[f64]) {
+        if self.0.len() != x.len() {
+            self.0 = x.iter().map(|&v| (v, v)).collect();
+            return;
+        }
+        for (s, &v) in self.0.iter_mut().zip(x) {
+            *s = (s.0.min(v), s.1.max(v));
+        }
+    }
+
+    fn take(&mut self) -> Vec<(f64, f64)> {
+        std::mem::take(&mut self.0)
     }
 }
 
@@ -66,6 +114,8 @@ pub struct Recorder {
     /// (t_end model units, max |γ − α|) at the end of each tuning interval.
     pub tuning_points: Vec<(f64, f64)>,
     pending_ends: std::collections::VecDeque<f64>,
+    teacher_slot: Slot,
+    learner_slot: Slot,
 }
 
 impl Recorder {
@@ -86,6 +136,8 @@ impl Recorder {
             settled_unit: Default::default(),
             tuning_points: Vec::new(),
             pending_ends: Default::default(),
+            teacher_slot: Slot::default(),
+            learner_slot: Slot::default(),
         }
     }
 
@@ -95,6 +147,8 @@ impl Recorder {
         every_other(&mut self.teacher.trace.x);
         every_other(&mut self.learner.trace.t);
         every_other(&mut self.learner.trace.x);
+        merge_pairs(&mut self.teacher.envelope);
+        merge_pairs(&mut self.learner.envelope);
         every_other(&mut self.gamma);
         self.stride *= 2;
     }
@@ -112,8 +166,10 @@ impl Recorder {
 impl Observer for Recorder {
     fn sample(&mut self, s: &Sample<'_>) {
         self.teacher.extend_range(s.x);
+        self.teacher_slot.widen(s.x);
         if let Some(y) = s.y {
             self.learner.extend_range(y);
+            self.learner_slot.widen(y);
         }
         if !s.index.is_multiple_of(self.thin) {
             return;
@@ -144,9 +200,11 @@ impl Observer for Recorder {
             }
             self.teacher.trace.t.push(s.t_s);
             self.teacher.trace.x.push(s.x.to_vec());
+            self.teacher.envelope.push(self.teacher_slot.take());
             if let Some(y) = s.y {
                 self.learner.trace.t.push(s.t_s);
                 self.learner.trace.x.push(y.to_vec());
+                self.learner.envelope.push(self.learner_slot.take());
             }
             if let Some(l) = s.learner {
                 self.gamma.push(l.gamma().to_vec());
@@ -169,6 +227,23 @@ impl Observer for Recorder {
         self.learner.switches.clone_from(&o.learner_switches);
         self.learner.first_winner = o.learner_first_winner;
     }
+}
+
+/// The envelope after [`every_other`]: kept sample 2i now stands for the samples of old
+/// slots 2i − 1 and 2i as well.
+fn merge_pairs(envelope: &mut Vec<Vec<(f64, f64)>>) {
+    let merged: Vec<Vec<(f64, f64)>> = (0..envelope.len().div_ceil(2))
+        .map(|i| {
+            let mut slot = envelope[2 * i].clone();
+            if i > 0 {
+                for (s, p) in slot.iter_mut().zip(&envelope[2 * i - 1]) {
+                    *s = (s.0.min(p.0), s.1.max(p.1));
+                }
+            }
+            slot
+        })
+        .collect();
+    *envelope = merged;
 }
 
 /// Keep elements 0, 2, 4, …
@@ -331,5 +406,37 @@ mod examples {
         }
         assert_eq!(r.teacher.trace.t, vec![0.0, 2.0]);
         assert_eq!(r.teacher.max_x, 0.9);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A spike between kept samples is drawn: the recorder keeps every 10th sample, the spike
+    /// lives on one sample it drops, and `drawn` still reaches it; halving keeps it too.
+    #[test]
+    fn a_spike_between_kept_samples_is_drawn() {
+        let mut rec = Recorder::new(10, vec![0.5], vec![0.5], 1.0);
+        for k in 0..(MAX_POINTS * 10 + 500) {
+            let x = [if k == 4321 { 5.92 } else { 0.5 }];
+            rec.sample(&Sample {
+                index: k,
+                t_s: k as f64,
+                t: k as f64,
+                x: &x,
+                observed: &x,
+                sparse: None,
+                y: None,
+                learner: None,
+            });
+        }
+        assert_eq!(rec.teacher.max_x, 5.92);
+        assert!(
+            !rec.teacher.trace.x.iter().any(|x| x[0] > 1.0),
+            "the spike is not a kept sample"
+        );
+        let peak = rec.teacher.drawn(0).iter().map(|p| p.1).fold(0.0, f64::max);
+        assert_eq!(peak, 5.92);
     }
 }

@@ -52,6 +52,7 @@ fn number(v: f64) -> String {
 }
 
 /// What a picture shows, in the words of the paper's captions (`None` for a backend's own).
+/// Written with `code` in backticks and subscripts as `_j`, which the page renders.
 pub fn caption(file: &str) -> Option<&'static str> {
     Some(match file {
         "activity.svg" => {
@@ -61,52 +62,70 @@ pub fn caption(file: &str) -> Option<&'static str> {
             "The teacher's network, like the paper's Fig. 2A: every pair of neurons inhibits each other with strength 2 (grey); the red arrows are the pathway j → σ(j), labelled with the coupling α_j that sets how long neuron j stays on."
         }
         "durations.svg" => {
-            "On-time T against the coupling α for this run's ε (the paper's Fig. 2C): the curve is a network with every α_j = α (as `mimic durations` measures it); the dots are this teacher's neurons (α_j, T_j), which also depend a little on their neighbours. Numbers: durations.csv."
+            "On-time T against the coupling α for this run's ε (not a figure of the paper: the law behind its Fig. 2B, where α sets the intervals T_j). The curve is a network with every α_j = α, measured as `mimic durations` measures it (numbers: `durations.csv`) and joined smoothly; the dots are this teacher's neurons (α_j, T_j), each named by its neuron, which also depend a little on their neighbours."
         }
         "learning.svg" => {
-            "Learning of the temporal pattern, like the paper's Fig. 3. A: the learner's couplings γ(t) (solid) converge to the teacher's α (dashed), over the whole range γ takes while rewiring. B: the errors ‖γ − α‖₂ (the paper's Definition 2) and max_j |γ_j − α_j| on a log scale, with the slope −κ of Theorem 1. C, D: teacher and learner activity; the learner's y may leave [0, 1] while its couplings are far from α."
+            "Learning of the temporal pattern; A–C like the paper's Fig. 3A–C. A: the learner's couplings γ(t) (solid) converge to the teacher's α (dashed), over the whole range γ takes while rewiring. B: the errors ‖γ − α‖_2 (the paper's Definition 2) and max_j |γ_j − α_j| on a log scale, with a segment of slope −κ (Theorem 1) laid on the decay. C, D: teacher activity x(t) and learner activity y(t); y may leave [0, 1] while its couplings are far from α. Dotted lines mark multiples of the teacher's period T, in which the paper reads its Fig. 3."
         }
         "graph.svg" => {
             "Learning of the teacher's graph, like the paper's Fig. 4. First panel: every possible connection and the number of possible orders (n − 1)!. Then one panel per rewiring iteration: red arrows newly found connections, light red ones found before, grey dashed wrong ones; under each, the learner's wiring as its cycles."
         }
         "paths.svg" => {
-            "Teacher (A) and learner (B) paths in the arena at the same scale, like the paper's Fig. 5A–B; colour is the motif being driven, brightness grows with time. C: the curvature distance D(t) between them (paper eq. 26)."
+            "Teacher (A) and learner (B) paths in the arena at the same scale, like the paper's Fig. 5A–B; colour is the motif being driven, brightness grows with time. C: the curvature distance D(t) between them (the paper's eq. 26), with the noise floor: D between two observed copies of the teacher's own path."
         }
         "curvature.svg" => {
-            "The inset of the paper's Fig. 5C: the learner's path curvature (blue) with the teacher's superimposed (orange) in three windows, shifted by the lag D(t) picks; they coincide more as the learner learns. Numbers: curvature.csv."
+            "Like the inset of the paper's Fig. 5C: the learner's path curvature (blue) with the teacher's superimposed (orange) in three windows, shifted by the lag D(t) picks; they coincide more as the learner learns. Numbers: `curvature.csv`."
         }
         "seen.svg" => {
-            "What was recognised in the recorded or watched teacher: the segmentation into motifs (the stripe) over what it was read from — the recording's spectrogram, or the path's turn rate with the motif table's turn rates dashed. Where the take was read as a rhythm, two panels under it: each cycle's period (red: cycles set aside, listed in summary.json's recording.rhythm.set_aside; dashed: the tempo's trend) and each motif's on-times over the cycles kept with its median (dashed) and spread."
+            "What was recognised in the recorded or watched teacher: the segmentation into motifs (the stripe, coloured as the legend's motifs) over what it was read from — the recording's spectrogram, or the path's turn rate with the motif table's turn rates dashed. Where the take was read as a rhythm, two panels under it: each cycle's period (red: cycles set aside, listed in `summary.json`'s `recording.rhythm.set_aside`; dashed: the tempo's trend) and each motif's on-times over the cycles kept with its median (dashed) and spread."
         }
         "spectrogram.svg" => {
-            "Teacher (A) and learner (B) sound as log-frequency spectrograms, with the motifs heard in them as a stripe underneath."
+            "Teacher (A) and learner (B) sound as log-frequency spectrograms (frequency against time, darker is louder), with the motifs heard in them as a stripe underneath."
         }
         _ => return None,
     })
 }
 
 /// The page: the key numbers of `summary`, every picture with its caption, the paper cited.
-pub fn report_html(summary: &Summary, pictures: &[(String, String)]) -> String {
+///
+/// `sounds` are the run's WAV files by name, given players that play them from beside the page.
+pub fn report_html(summary: &Summary, pictures: &[(String, String)], sounds: &[String]) -> String {
     let mut t = String::new();
     let s = summary;
     row(&mut t, "config", s.config.path.clone());
+    // Times are in seconds, or in model units on a run that fixes no time in seconds: the
+    // summary's `_s` keys then hold model units too (`network.time_unit`).
+    let model = s.network.time_unit == "model units";
+    let unit = if model { "model units" } else { "s" };
     row(
         &mut t,
-        "motifs, ε, time scale",
-        format!(
-            "{}, {}, {} s per model unit",
-            s.network.n,
-            number(s.network.epsilon),
-            number(s.network.time_scale_s)
-        ),
+        "motifs, ε, time unit",
+        if model {
+            format!(
+                "{}, {}, model units (the config sets no time in seconds)",
+                s.network.n,
+                number(s.network.epsilon)
+            )
+        } else {
+            format!(
+                "{}, {}, {} s per model unit",
+                s.network.n,
+                number(s.network.epsilon),
+                number(s.network.time_scale_s)
+            )
+        },
     );
     row(&mut t, "teacher order", order_text(&s.teacher.order));
     row(
         &mut t,
-        "teacher durations (s)",
+        &format!("teacher durations ({unit})"),
         list(&s.teacher.durations_s, 4),
     );
-    row(&mut t, "teacher period (s)", number(s.teacher.period_s));
+    row(
+        &mut t,
+        &format!("teacher period ({unit})"),
+        number(s.teacher.period_s),
+    );
     if let (Some(l), Some(r), Some(tm)) = (&s.learner, &s.rewiring, &s.timing) {
         row(
             &mut t,
@@ -142,7 +161,7 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)]) -> String {
         );
         row(
             &mut t,
-            "learner durations (s)",
+            &format!("learner durations ({unit})"),
             format!(
                 "{} (α from the {})",
                 or_dash(l.durations_s.as_ref(), |d| list(d, 4)),
@@ -216,15 +235,99 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)]) -> String {
             escape(name),
             escape(name),
             if text.is_empty() { "" } else { ". " },
-            escape(text)
+            caption_html(text)
+        );
+    }
+    // Sounds by reference, not inline: seconds of audio would make the page megabytes; the
+    // page plays them where it lies, beside them in the run's folder.
+    for name in sounds {
+        let _ = write!(
+            html,
+            "<figure class=\"sound\"><audio controls preload=\"none\" src=\"{}\"></audio><figcaption><b>{}</b>. {}</figcaption></figure>",
+            escape(name),
+            escape(name),
+            caption_html(sound_caption(name))
         );
     }
     let _ = writeln!(
         html,
-        "<p>Numbers in full: summary.json; data: the CSV and WAV files beside this page.</p><p>The method: {}.</p></body></html>",
+        "<p>Numbers in full: summary.json; data: {} beside this page.</p><p>The method: {}.</p></body></html>",
+        escape(&data_files(&s.files)),
         escape(PAPER)
     );
     html
+}
+
+/// The data files a run wrote, as the page names them: "the CSV files", "the CSV and WAV
+/// files", "the CSV, MID and WAV files" — only the kinds that are there.
+fn data_files(files: &[String]) -> String {
+    let mut kinds: Vec<String> = files
+        .iter()
+        .filter_map(|f| f.rsplit_once('.').map(|(_, ext)| ext.to_ascii_uppercase()))
+        .filter(|ext| !matches!(ext.as_str(), "SVG" | "HTML" | "JSON" | "TOML" | "TXT"))
+        .collect();
+    kinds.sort();
+    kinds.dedup();
+    match kinds.as_slice() {
+        [] => "no data files".into(),
+        [one] => format!("the {one} files"),
+        [rest @ .., last] => format!("the {} and {last} files", rest.join(", ")),
+    }
+}
+
+/// What a sound on the page is.
+fn sound_caption(name: &str) -> &'static str {
+    match name {
+        "teacher.wav" => {
+            "The teacher's sound as the run made it (for a recording: the teacher re-made from the cycle heard in it, at the durations heard)."
+        }
+        "learner.wav" => {
+            "The learner's sound: what it plays with its own network y(t) over the run."
+        }
+        "recording.wav" => "The recording the teacher was heard in, as it was given.",
+        _ => "",
+    }
+}
+
+/// A caption as HTML: escaped, `code` in backticks set as code, and a subscript written `_j`
+/// (one letter or digit, or a run of them in braces: `α_j`, `T_{12}`) set as a subscript.
+///
+/// ```ignore
+/// assert_eq!(caption_html("`mimic durations`: α_j"), "<code>mimic durations</code>: α<sub>j</sub>");
+/// ```
+fn caption_html(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 16);
+    let mut code = false;
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '`' => {
+                out.push_str(if code { "</code>" } else { "<code>" });
+                code = !code;
+            }
+            '_' if !code && out.chars().last().is_some_and(|p| p.is_alphabetic()) => {
+                let sub: String = if chars.peek() == Some(&'{') {
+                    chars.next();
+                    chars.by_ref().take_while(|&c| c != '}').collect()
+                } else {
+                    chars.next_if(|c| c.is_alphanumeric()).into_iter().collect()
+                };
+                if sub.is_empty() {
+                    out.push('_');
+                } else {
+                    let _ = write!(out, "<sub>{}</sub>", escape(&sub));
+                }
+            }
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            other => out.push(other),
+        }
+    }
+    if code {
+        out.push_str("</code>");
+    }
+    out
 }
 
 /// Standard base64 with padding (RFC 4648).

@@ -232,16 +232,27 @@ pub fn calibrate_value(
     }))
 }
 
-/// On-time against the coupling for a network of `n` neurons with every α_j = α, at 19
-/// values α = 0.05 … 0.95 (paper Fig. 2C): `(α, T)` pairs, T in seconds at `time_scale`.
-/// Values at which the network does not switch are left out.
+/// The couplings at which [`on_time_curve`] measures: every 0.05 up to 0.8, then every 0.02 to
+/// 0.96, where T ∝ 1/(1 − α) bends fastest.
+pub fn on_time_grid() -> Vec<f64> {
+    let coarse = (1..=16).map(|k| 0.05 * k as f64);
+    let fine = (1..=8).map(|k| 0.8 + 0.02 * k as f64);
+    coarse.chain(fine).collect()
+}
+
+/// On-time against the coupling for a network of `n` neurons with every α_j = α, at the 24
+/// couplings of [`on_time_grid`] (measured in parallel): `(α, T)` pairs, T in seconds at
+/// `time_scale`. Values at which the network does not switch are left out.
 pub fn on_time_curve(n: usize, epsilon: f64, time_scale: f64) -> Vec<(f64, f64)> {
-    (1..20)
-        .filter_map(|k| {
-            let a = 0.05 * k as f64;
+    use rayon::prelude::*;
+    // Taken here: the caller's stop flag is this thread's, not the workers'.
+    let measure = crate::interrupt::measuring();
+    on_time_grid()
+        .into_par_iter()
+        .filter_map(|a| {
             let pathway = Pathway::ascending(n).ok()?;
             let net = Network::new(pathway, Couplings::teacher(vec![a; n]).ok()?, epsilon).ok()?;
-            let d = measure_durations(&net, &wlc::MeasureOptions::default()).ok()?;
+            let d = measure_durations(&net, &measure).ok()?;
             let mean = d.on_time.iter().sum::<f64>() / n as f64;
             Some((a, mean * time_scale))
         })
@@ -253,7 +264,7 @@ mod tests {
     #[test]
     fn the_on_time_grows_with_alpha() {
         let curve = super::on_time_curve(3, 1e-4, 1.0);
-        assert_eq!(curve.len(), 19);
+        assert_eq!(curve.len(), super::on_time_grid().len());
         // The successor escapes the saddle at rate 1 − α.
         assert!(curve.windows(2).all(|w| w[1].1 > w[0].1));
     }

@@ -333,9 +333,15 @@ pub(crate) fn finish_run(f: Finish<'_>) -> Result<RunResult> {
         .filter(|f| f.ends_with(".svg"))
         .filter_map(|f| Some((f.clone(), std::fs::read_to_string(root.join(f)).ok()?)))
         .collect();
+    let sounds: Vec<String> = dir
+        .written()
+        .iter()
+        .filter(|f| f.ends_with(".wav"))
+        .cloned()
+        .collect();
     dir.write(
         "report.html",
-        crate::report::report_html(&summary, &pictures).as_bytes(),
+        crate::report::report_html(&summary, &pictures, &sounds).as_bytes(),
     )?;
     drop(dir);
     staging.commit()?;
@@ -347,7 +353,7 @@ pub(crate) fn finish_run(f: Finish<'_>) -> Result<RunResult> {
 
 /// Seconds, unless the config fixes no time in seconds at all: no `time_scale_s`, no
 /// `durations_s`, no backend and no recording (then the run is in the network's own units).
-fn time_unit(cfg: &Config, prepared: &Prepared) -> TimeUnit {
+pub(crate) fn time_unit(cfg: &Config, prepared: &Prepared) -> TimeUnit {
     let model = cfg.time_scale_s.is_none()
         && matches!(
             prepared.teacher.rhythm,
@@ -442,7 +448,7 @@ impl Outputs<'_> {
     }
 
     /// `activity.svg` (paper Fig. 2B), `network.svg` (Fig. 2A), `durations.svg` and
-    /// `durations.csv` (on-time against α, Fig. 2C).
+    /// `durations.csv` (on-time against α, the law behind Fig. 2B).
     fn write_network_figures(&self, dir: &mut OutputDir, unit: TimeUnit) -> Result<()> {
         let (teacher, order) = (self.teacher, &self.prepared.teacher.order);
         let n = teacher.network.len();
@@ -490,6 +496,7 @@ impl Outputs<'_> {
             &rec.gamma,
             alpha,
             kappa_per_s,
+            teacher.period_s(),
             (&rec.teacher, &rec.learner),
             time_unit(self.cfg, self.prepared),
         );

@@ -1158,6 +1158,33 @@ fn bad_teacher_paths_are_refused_with_file_and_line() {
     }
 }
 
+/// `metric.learner_fits_arena` says what `learner_path.csv` shows: on the seen flower the
+/// learner's rewiring run reaches the walls, its path then runs along the line the walls hold
+/// its centre on (body radius off the edge), and the flag is false; `wall_contacts` counts it.
+#[test]
+fn the_arena_flags_agree_with_the_path_drawn() {
+    let out = run_ok("configs/robot-flower-seen.toml", "seen-walls", &["--quiet"]);
+    let m = &summary(&out)["metric"];
+    let path = std::fs::read_to_string(out.join("learner_path.csv")).unwrap();
+    let (w, h, r) = (8.0, 3.5, 0.1); // the config's arena and body radius
+    let on_wall = path.lines().skip(1).any(|line| {
+        let v: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+        let (x, y) = (v[1], v[2]);
+        x <= r + 1e-9 || y <= r + 1e-9 || x >= w - r - 1e-9 || y >= h - r - 1e-9
+    });
+    let contacts = m["wall_contacts"]["learner"].as_u64().unwrap();
+    assert_eq!(
+        on_wall,
+        contacts > 0,
+        "path on a wall: {on_wall}, contacts {contacts}"
+    );
+    assert_eq!(m["learner_fits_arena"], !on_wall, "{m}");
+    assert!(
+        on_wall,
+        "the seen run's learner reaches the walls while it rewires"
+    );
+}
+
 /// `observe = "behaviour"`: the learner of the flower watches the camera's view of the teacher
 /// (1 cm noise), not its x(t): it sees the cycle of straight / left / right segments, rewires in
 /// the same 3 iterations and drives the teacher's path down to the camera's noise floor.

@@ -10,7 +10,8 @@
 //!
 //! Classes it reads: `plot-area` (a `rect` holding data), `legend-entry` (a `g` with one
 //! legend entry: its swatch and its text), `caption` (a `text` that must keep off the data),
-//! `node` (a `circle` of a graph).
+//! `node` (a `circle` of a graph), `edge` (a `path` or `line` of a graph from one node to
+//! another: `M x,y L x,y` or `M x,y Q cx,cy x,y`, which must not pass over a third node).
 //!
 //! ```
 //! let good = r#"<svg width="200" height="100"><text x="10" y="20" font-size="10">fits</text></svg>"#;
@@ -78,6 +79,28 @@ struct Item {
     text: String,
     bounds: Bounds,
     legend: Option<usize>,
+    /// For an edge: points along it, from its start to its end.
+    trace: Vec<(f64, f64)>,
+}
+
+/// Points along an edge's path data (`M a L b` or `M a Q c b`), 40 steps.
+fn edge_trace(d: &str) -> Vec<(f64, f64)> {
+    let numbers: Vec<f64> = d
+        .split(|c: char| c.is_ascii_alphabetic() || c == ',' || c.is_whitespace())
+        .filter_map(|v| v.parse().ok())
+        .collect();
+    let (a, c, b) = match numbers.as_slice() {
+        [x0, y0, x1, y1] => ((*x0, *y0), ((x0 + x1) / 2.0, (y0 + y1) / 2.0), (*x1, *y1)),
+        [x0, y0, cx, cy, x1, y1] => ((*x0, *y0), (*cx, *cy), (*x1, *y1)),
+        _ => return Vec::new(),
+    };
+    (0..=40)
+        .map(|k| {
+            let u = k as f64 / 40.0;
+            let (p, q, r) = ((1.0 - u) * (1.0 - u), 2.0 * u * (1.0 - u), u * u);
+            (p * a.0 + q * c.0 + r * b.0, p * a.1 + q * c.1 + r * b.1)
+        })
+        .collect()
 }
 
 /// Every layout problem of `svg`, each a sentence naming the elements (empty when it is clean).
@@ -149,6 +172,33 @@ pub fn check(svg: &str) -> Vec<String> {
                 k.class,
                 show(&k.bounds)
             ));
+        }
+    }
+    // An edge over a node other than its own two: a node is the edge's own when the edge
+    // starts or ends within a node radius and a few px of its rim.
+    let nodes: Vec<&Item> = items.iter().filter(|i| i.class == "node").collect();
+    for e in items
+        .iter()
+        .filter(|i| i.class == "edge" && !i.trace.is_empty())
+    {
+        let (start, end) = (e.trace[0], e.trace[e.trace.len() - 1]);
+        for node in &nodes {
+            let b = node.bounds;
+            let (cx, cy, r) = (
+                (b.left + b.right) / 2.0,
+                (b.top + b.bottom) / 2.0,
+                (b.right - b.left) / 2.0,
+            );
+            let near = |p: (f64, f64)| (p.0 - cx).hypot(p.1 - cy);
+            if near(start) <= r + 3.0 || near(end) <= r + 3.0 {
+                continue;
+            }
+            if e.trace.iter().any(|&p| near(p) < r + 1.0) {
+                problems.push(format!(
+                    "edge from ({:.0}, {:.0}) to ({:.0}, {:.0}) passes over the node at ({cx:.0}, {cy:.0})",
+                    start.0, start.1, end.0, end.1
+                ));
+            }
         }
     }
     problems
@@ -274,6 +324,7 @@ fn parse(svg: &str) -> (Option<Bounds>, Vec<Item>) {
                     text,
                     bounds,
                     legend,
+                    trace: Vec::new(),
                 });
             }
             "rect" | "circle" | "line" => {
@@ -306,12 +357,42 @@ fn parse(svg: &str) -> (Option<Bounds>, Vec<Item>) {
                     ),
                 };
                 if let Some(bounds) = bounds {
+                    let trace = match (name, class == "edge") {
+                        ("line", true) => num("x1")
+                            .zip(num("y1"))
+                            .zip(num("x2").zip(num("y2")))
+                            .map(|((a, b), (c, d))| edge_trace(&format!("M{a},{b} L{c},{d}")))
+                            .unwrap_or_default(),
+                        _ => Vec::new(),
+                    };
                     items.push(Item {
                         tag: name.into(),
                         class,
                         text: String::new(),
                         bounds,
                         legend,
+                        trace,
+                    });
+                }
+            }
+            "path" if class == "edge" => {
+                let trace = edge_trace(&attr("d").unwrap_or_default());
+                if let Some(bounds) = trace.iter().fold(None, |b: Option<Bounds>, p| {
+                    let point = Bounds {
+                        left: p.0,
+                        top: p.1,
+                        right: p.0,
+                        bottom: p.1,
+                    };
+                    Some(b.map_or(point, |b| b.union(&point)))
+                }) {
+                    items.push(Item {
+                        tag: "path".into(),
+                        class,
+                        text: String::new(),
+                        bounds,
+                        legend,
+                        trace,
                     });
                 }
             }
@@ -373,6 +454,27 @@ fn unescape(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_edge_over_a_third_node_is_found() {
+        // Three nodes in a row: the straight edge from the first to the third crosses the
+        // middle one; bowed 30 px away, it does not.
+        let nodes = r#"<circle class="node" cx="20" cy="50" r="10"/><circle class="node" cx="60" cy="50" r="10"/><circle class="node" cx="100" cy="50" r="10"/>"#;
+        let straight = format!(
+            r#"<svg width="200" height="100">{nodes}<path class="edge" d="M31,50 Q60,50 89,50"/></svg>"#
+        );
+        let problems = check(&straight);
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert!(problems[0].contains("passes over the node at (60, 50)"));
+        let bowed = format!(
+            r#"<svg width="200" height="100">{nodes}<path class="edge" d="M30,55 Q60,110 90,55"/></svg>"#
+        );
+        assert!(check(&bowed).is_empty(), "{:?}", check(&bowed));
+        let line = format!(
+            r#"<svg width="200" height="100">{nodes}<line class="edge" x1="31" y1="50" x2="89" y2="50"/></svg>"#
+        );
+        assert_eq!(check(&line).len(), 1);
+    }
 
     #[test]
     fn overlapping_legend_entries_are_found() {

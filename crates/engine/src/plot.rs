@@ -112,6 +112,64 @@ pub struct Chart {
     pub y_include: Option<(f64, f64)>,
     /// Log-scale y axis (values must be > 0).
     pub log_y: bool,
+    /// Vertical marks across the plot at x values (e.g. multiples of a period), each labelled
+    /// at its top.
+    pub x_marks: Vec<Mark>,
+    /// Text placed at data points (e.g. naming the neuron of each dot).
+    pub notes: Vec<Note>,
+}
+
+/// A vertical mark across a chart's plot at `x`, labelled (e.g. "2T").
+///
+/// ```
+/// let m = engine::plot::Mark { x: 121.4, label: "2T".into() };
+/// assert_eq!(m.label, "2T");
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mark {
+    /// Where, in x units.
+    pub x: f64,
+    /// Its label, written at the top of the plot.
+    pub label: String,
+}
+
+/// Text at a data point `(x, y)`, written just above and right of it.
+///
+/// ```
+/// let note = engine::plot::Note { x: 0.2, y: 11.0, text: "3".into() };
+/// assert_eq!(note.text, "3");
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Note {
+    /// x of the point.
+    pub x: f64,
+    /// y of the point.
+    pub y: f64,
+    /// The text.
+    pub text: String,
+}
+
+/// Marks at every multiple of `period` in `[0, end]`, labelled "T", "2T", … — at most about
+/// `max` of them (every k-th multiple past that, so labels never crowd).
+///
+/// ```
+/// let marks = engine::plot::period_marks(60.0, 200.0, 12);
+/// let labels: Vec<&str> = marks.iter().map(|m| m.label.as_str()).collect();
+/// assert_eq!(labels, ["T", "2T", "3T"]);
+/// ```
+pub fn period_marks(period: f64, end: f64, max: usize) -> Vec<Mark> {
+    if !(period > 0.0) || !end.is_finite() {
+        return Vec::new();
+    }
+    let count = (end / period).floor() as usize;
+    let every = count.div_ceil(max.max(1)).max(1);
+    (1..=count)
+        .filter(|k| k % every == 0)
+        .map(|k| Mark {
+            x: k as f64 * period,
+            label: if k == 1 { "T".into() } else { format!("{k}T") },
+        })
+        .collect()
 }
 
 /// A distinct colour for item `k` of `n` (a fixed palette for up to 10, then evenly spaced hues).
@@ -183,15 +241,45 @@ fn fmt_tick(v: f64) -> String {
     }
 }
 
-/// Keep at most `max` points, evenly strided (the curves plotted are smooth at this density).
-fn decimate(points: &[(f64, f64)], max: usize) -> Vec<(f64, f64)> {
-    if points.len() <= max {
+/// Keep at most about `max` points: the points split into `max / 2` runs in order, and each
+/// run's smallest and largest y kept (in their order), so that every spike and dip a pixel
+/// column holds is still drawn, whatever the thinning.
+///
+/// ```
+/// let mut points: Vec<(f64, f64)> = (0..10_000).map(|k| (k as f64, 0.0)).collect();
+/// points[4321].1 = 5.9; // one short spike
+/// let kept = engine::plot::thin(&points, 100);
+/// assert!(kept.len() <= 102);
+/// assert!(kept.contains(&(4321.0, 5.9)));
+/// ```
+pub fn thin(points: &[(f64, f64)], max: usize) -> Vec<(f64, f64)> {
+    if points.len() <= max.max(4) {
         return points.to_vec();
     }
-    let stride = points.len().div_ceil(max);
-    let mut out: Vec<(f64, f64)> = points.iter().step_by(stride).copied().collect();
-    if let Some(&last) = points.last() {
-        out.push(last);
+    let runs = (max / 2).max(2);
+    let size = points.len().div_ceil(runs);
+    let mut out = Vec::with_capacity(2 * runs + 1);
+    for run in points.chunks(size) {
+        let (mut lo, mut hi) = (0, 0);
+        for (k, p) in run.iter().enumerate() {
+            if p.1 < run[lo].1 {
+                lo = k;
+            }
+            if p.1 > run[hi].1 {
+                hi = k;
+            }
+        }
+        out.push(run[lo.min(hi)]);
+        if lo != hi {
+            out.push(run[lo.max(hi)]);
+        }
+    }
+    // The ends stay where they are, so a thinned curve spans the same x range.
+    if out.first() != points.first() {
+        out.insert(0, points[0]);
+    }
+    if out.last() != points.last() {
+        out.extend(points.last());
     }
     out
 }
@@ -365,7 +453,7 @@ impl Chart {
             y0 + mt
         );
         for s in &self.series {
-            let pts = decimate(&s.points, 3000);
+            let pts = thin(&s.points, 3000);
             if pts.is_empty() {
                 continue;
             }
@@ -400,6 +488,30 @@ impl Chart {
                 svg,
                 r#"<path d="{d}" fill="none" stroke="{}" stroke-width="1.5"{dash}/>"#,
                 s.color
+            );
+        }
+        for m in &self.x_marks {
+            if m.x < xmin || m.x > xmax {
+                continue;
+            }
+            let px = sx(m.x);
+            let _ = write!(
+                svg,
+                r##"<line class="x-mark" x1="{px:.1}" y1="{:.1}" x2="{px:.1}" y2="{:.1}" stroke="#888" stroke-dasharray="2,3"/><text x="{:.1}" y="{:.1}" font-size="11" fill="#555">{}</text>"##,
+                y0 + mt,
+                y0 + mt + ph,
+                px + 3.0,
+                y0 + mt + 12.0,
+                escape(&m.label)
+            );
+        }
+        for note in &self.notes {
+            let _ = write!(
+                svg,
+                r##"<text class="note" x="{:.1}" y="{:.1}" font-size="11" fill="#222">{}</text>"##,
+                sx(note.x) + 5.0,
+                sy(note.y) - 5.0,
+                escape(&note.text)
             );
         }
         svg.push_str("</g>");

@@ -273,7 +273,7 @@ pub struct MetricSummary {
     pub motif_agreement_last_period: Option<f64>,
     /// Bounding box of the teacher's path, m: [x_min, y_min, x_max, y_max].
     pub teacher_bounding_box_m: [f64; 4],
-    /// True when the teacher's path stays inside the arena.
+    /// True when the teacher's path stays inside the arena without touching a wall.
     pub teacher_fits_arena: bool,
     /// Camera rate and noise, and the smoothing half-window used.
     pub camera_rate_hz: f64,
@@ -289,7 +289,9 @@ pub struct MetricSummary {
     pub wall_contacts: WallContacts,
     /// Bounding box of the learner's path, m: [x_min, y_min, x_max, y_max].
     pub learner_bounding_box_m: Option<[f64; 4]>,
-    /// True when the learner's path stays inside the arena.
+    /// True when the learner's path stays inside the arena without touching a wall: its
+    /// bounding box inside, and no wall contact (a robot the walls stopped has a path that fits
+    /// only because it was stopped).
     pub learner_fits_arena: Option<bool>,
 }
 
@@ -514,7 +516,7 @@ fn write_robot_outputs(
             None
         },
         teacher_bounding_box_m: bbox,
-        teacher_fits_arena: fits(bbox),
+        teacher_fits_arena: fits(bbox) && stage.teacher.wall_contacts() == 0,
         camera_rate_hz: cfg.camera_rate_hz,
         camera_noise_m: cfg.camera_noise_m,
         smoothing_s: cfg.smoothing_s,
@@ -532,7 +534,13 @@ fn write_robot_outputs(
             learner: stage.learner.as_ref().map(Robot::wall_contacts),
         },
         learner_bounding_box_m: learner_box,
-        learner_fits_arena: learner_box.map(fits),
+        learner_fits_arena: learner_box.map(|b| {
+            fits(b)
+                && stage
+                    .learner
+                    .as_ref()
+                    .is_none_or(|r| r.wall_contacts() == 0)
+        }),
     };
     dir.write(
         "paths.svg",
