@@ -115,7 +115,20 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)], sounds: &[S
             )
         },
     );
-    row(&mut t, "teacher order", order_text(&s.teacher.order));
+    match &s.recording {
+        // The run's teacher is the network heard in the recording, started where the take
+        // starts; the recording's own reading is in its rows below.
+        Some(r) => row(
+            &mut t,
+            "teacher order (re-made from the recording)",
+            format!(
+                "{} (heard as {})",
+                order_text(&s.teacher.order),
+                order_text(&r.heard_order)
+            ),
+        ),
+        None => row(&mut t, "teacher order", order_text(&s.teacher.order)),
+    }
     row(
         &mut t,
         &format!("teacher durations ({unit})"),
@@ -275,26 +288,29 @@ fn data_files(files: &[String]) -> String {
     }
 }
 
-/// What a sound on the page is.
+/// What a sound on the page is: the run's own files by name, anything else (a link out of
+/// the run's folder) the recording the teacher was heard in.
 fn sound_caption(name: &str) -> &'static str {
     match name {
         "teacher.wav" => {
-            "The teacher's sound as the run made it (for a recording: the teacher re-made from the cycle heard in it, at the durations heard)."
+            "The teacher's sound as the run made it (for a recording: the teacher re-made from the cycle heard in it, at the durations heard — not the recording itself, which follows)."
         }
         "learner.wav" => {
             "The learner's sound: what it plays with its own network y(t) over the run."
         }
-        "recording.wav" => "The recording the teacher was heard in, as it was given.",
+        "learner_converged.wav" => {
+            "The learner's sound once it converged: its learned pattern alone."
+        }
+        _ if name.contains('/') => {
+            "The recording the teacher was heard in, as it was given (played from where it lies, relative to this page)."
+        }
         _ => "",
     }
 }
 
 /// A caption as HTML: escaped, `code` in backticks set as code, and a subscript written `_j`
-/// (one letter or digit, or a run of them in braces: `α_j`, `T_{12}`) set as a subscript.
-///
-/// ```ignore
-/// assert_eq!(caption_html("`mimic durations`: α_j"), "<code>mimic durations</code>: α<sub>j</sub>");
-/// ```
+/// after a letter, digit, `‖`, `)` or `]` (one letter or digit, or a run in braces: `α_j`,
+/// `T_{12}`, `‖x‖_2`) set as a subscript.
 fn caption_html(text: &str) -> String {
     let mut out = String::with_capacity(text.len() + 16);
     let mut code = false;
@@ -305,7 +321,12 @@ fn caption_html(text: &str) -> String {
                 out.push_str(if code { "</code>" } else { "<code>" });
                 code = !code;
             }
-            '_' if !code && out.chars().last().is_some_and(|p| p.is_alphabetic()) => {
+            '_' if !code
+                && out
+                    .chars()
+                    .last()
+                    .is_some_and(|p| p.is_alphanumeric() || "‖)]".contains(p)) =>
+            {
                 let sub: String = if chars.peek() == Some(&'{') {
                     chars.next();
                     chars.by_ref().take_while(|&c| c != '}').collect()
@@ -354,6 +375,37 @@ fn base64(bytes: &[u8]) -> String {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn captions_render_code_and_subscripts_and_leave_no_markup() {
+        assert_eq!(
+            super::caption_html("`mimic durations`: α_j, T_{12} < 1"),
+            "<code>mimic durations</code>: α<sub>j</sub>, T<sub>12</sub> &lt; 1"
+        );
+        for file in [
+            "activity.svg",
+            "network.svg",
+            "durations.svg",
+            "learning.svg",
+            "graph.svg",
+            "paths.svg",
+            "curvature.svg",
+            "seen.svg",
+            "spectrogram.svg",
+        ] {
+            let html = super::caption_html(super::caption(file).unwrap());
+            let outside_code: String = html
+                .split("<code>")
+                .map(|part| part.split_once("</code>").map_or(part, |(_, rest)| rest))
+                .collect();
+            assert!(!outside_code.contains('`'), "{file}: {html}");
+            let raw_sub = outside_code
+                .as_bytes()
+                .windows(2)
+                .any(|w| w[0] == b'_' && w[1].is_ascii_alphanumeric());
+            assert!(!raw_sub, "{file}: a raw subscript in {html}");
+        }
+    }
+
     use super::*;
 
     #[test]

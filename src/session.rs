@@ -198,6 +198,46 @@ pub fn run_observed(
     })
 }
 
+/// `file` as a link from a page in `dir` (`../../configs/recordings/take.wav`), `None` when
+/// either cannot be resolved.
+fn relative_link(dir: &Path, file: &Path) -> Option<String> {
+    let absolute = |p: &Path| -> Option<PathBuf> {
+        let p = if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            std::env::current_dir().ok()?.join(p)
+        };
+        Some(p.components().fold(PathBuf::new(), |mut acc, c| {
+            match c {
+                std::path::Component::ParentDir => {
+                    acc.pop();
+                }
+                std::path::Component::CurDir => {}
+                other => acc.push(other),
+            }
+            acc
+        }))
+    };
+    let (dir, file) = (absolute(dir)?, absolute(file)?);
+    let common = dir
+        .components()
+        .zip(file.components())
+        .take_while(|(a, b)| a == b)
+        .count();
+    let ups = dir.components().count() - common;
+    let rest: Vec<String> = file
+        .components()
+        .skip(common)
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    Some(
+        std::iter::repeat_n("..".to_string(), ups)
+            .chain(rest)
+            .collect::<Vec<_>>()
+            .join("/"),
+    )
+}
+
 /// A run with a stage's devices: the teacher's, and the learner's when it has one.
 pub(crate) fn with_devices<'a>(
     mut run: Run<'a>,
@@ -293,6 +333,10 @@ pub(crate) fn finish_run(f: Finish<'_>) -> Result<RunResult> {
             seed,
             teacher_durations_s: teacher.durations.seconds(scale),
             first_motif: prepared.teacher.order[0] - 1,
+            remade_from: prepared
+                .heard
+                .as_ref()
+                .map(|h| h.file.display().to_string()),
             learner_converged_at_s: outcome
                 .learner
                 .as_ref()
@@ -333,12 +377,19 @@ pub(crate) fn finish_run(f: Finish<'_>) -> Result<RunResult> {
         .filter(|f| f.ends_with(".svg"))
         .filter_map(|f| Some((f.clone(), std::fs::read_to_string(root.join(f)).ok()?)))
         .collect();
-    let sounds: Vec<String> = dir
+    let mut sounds: Vec<String> = dir
         .written()
         .iter()
         .filter(|f| f.ends_with(".wav"))
         .cloned()
         .collect();
+    // A sound recording the teacher was heard in: played from where it lies.
+    if let crate::config::TeacherInput::Recording { file, key, .. } = &cfg.teacher
+        && *key == "teacher.recording"
+        && let Some(link) = relative_link(out, file)
+    {
+        sounds.push(link);
+    }
     dir.write(
         "report.html",
         crate::report::report_html(&summary, &pictures, &sounds).as_bytes(),
@@ -452,7 +503,16 @@ impl Outputs<'_> {
     fn write_network_figures(&self, dir: &mut OutputDir, unit: TimeUnit) -> Result<()> {
         let (teacher, order) = (self.teacher, &self.prepared.teacher.order);
         let n = teacher.network.len();
-        let title = format!("teacher activity: order {}", order_text(order));
+        // A teacher re-made from a recording (or a camera's view) is the network heard there,
+        // not a configured one: the title says where it came from.
+        let title = match &self.prepared.heard {
+            Some(h) => format!(
+                "teacher activity, re-made from {}: order {}",
+                h.file.display(),
+                order_text(order)
+            ),
+            None => format!("teacher activity: order {}", order_text(order)),
+        };
         dir.write(
             "activity.svg",
             figures::activity_svg(&self.recorder.teacher, n, &title, unit).as_bytes(),

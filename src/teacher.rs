@@ -19,6 +19,9 @@ pub struct Teacher {
     pub durations: Durations,
     /// The calibration, when the config gave durations.
     pub calibration: Option<Calibration>,
+    /// The motif on at t = 0 (0-based): the first of the order as configured, or as heard in a
+    /// recording (where the take starts).
+    pub first: usize,
 }
 
 impl Teacher {
@@ -124,6 +127,7 @@ impl Teacher {
             time_scale_s,
             durations,
             calibration,
+            first: teacher.order.first().map_or(0, |m| m.saturating_sub(1)),
         })
     }
 
@@ -134,7 +138,6 @@ impl Teacher {
 
     /// The teacher's initial state: its first motif on (see [`wlc::initial_state`]).
     pub fn initial_state(&self) -> Vec<f64> {
-        let first = self.network.pathway().order()[0] - 1;
-        initial_state(self.network.len(), first, self.network.epsilon())
+        initial_state(self.network.len(), self.first, self.network.epsilon())
     }
 }

@@ -733,7 +733,19 @@ fn audio_from_a_shipped_sox_recording_learns_order_and_durations() {
     );
     let s = summary(&out);
     assert_eq!(s["recording"]["listening"], "segmentation");
-    assert_eq!(s["learner"]["order"], serde_json::json!([1, 4, 2, 6, 3, 5]));
+    // The teacher is re-made starting where the take starts; its cycle, from motif 1, is the
+    // melody's, and the learner's order is the teacher's.
+    assert_eq!(s["learner"]["order"], s["teacher"]["order"]);
+    let mut cycle: Vec<u64> = serde_json::from_value(s["learner"]["order"].clone()).unwrap();
+    let one = cycle.iter().position(|&m| m == 1).unwrap();
+    cycle.rotate_left(one);
+    assert_eq!(cycle, [1, 4, 2, 6, 3, 5]);
+    let first = s["recording"]["segments"][0]["motif"].as_u64().unwrap();
+    assert_eq!(
+        s["teacher"]["order"][0].as_u64().unwrap(),
+        first,
+        "the take's first motif"
+    );
     let want = [0.40, 0.20, 0.30, 0.20, 0.60, 0.30];
     let got: Vec<f64> = serde_json::from_value(s["learner"]["durations_s"].clone()).unwrap();
     for (g, w) in got.iter().zip(want) {

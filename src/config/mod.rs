@@ -256,11 +256,28 @@ impl Prepared {
     /// # Errors
     /// An order that is not one cycle through every motif, in words.
     pub fn of_heard(heard: HeardRecording) -> std::result::Result<Self, String> {
-        let order: Vec<i64> = heard.order.iter().map(|&j| j as i64).collect();
+        // The re-made teacher starts where the take starts, so that it plays (or drives) in
+        // step with the recording rather than from another point of the same cycle: its order
+        // from the motif on at the take's start — the first segment's, or, when the take opens
+        // with more than half of the motif before it in the cycle that was not segmented (a
+        // motif under way when the take began), that motif.
+        let mut cycle = heard.order.clone();
+        if let Some(first) = heard.segments.first()
+            && let Some(k) = cycle.iter().position(|&m| m == first.motif + 1)
+        {
+            let n = cycle.len();
+            let before = (k + n - 1) % n;
+            let late = heard
+                .durations_s
+                .get(cycle[before] - 1)
+                .is_some_and(|&d| first.start_s > 0.5 * d);
+            cycle.rotate_left(if late { before } else { k });
+        }
+        let order: Vec<i64> = cycle.iter().map(|&j| j as i64).collect();
         let pathway = Pathway::from_order(&order).map_err(|e| e.to_string())?;
         Ok(Prepared {
             teacher: TeacherConfig {
-                order: heard.order.clone(),
+                order: cycle,
                 pathway,
                 rhythm: TeacherRhythm::Durations(heard.durations_s.clone()),
             },

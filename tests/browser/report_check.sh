@@ -44,17 +44,23 @@ if r["width"] > r["viewport"]:
     problems.append(f"overflows horizontally: {r['width']} px in a {r['viewport']} px window")
 if r["debug"]:
     problems.append(f"Rust debug text: {r['debug']!r}")
+if r.get("raw_markup"):
+    problems.append(f"raw Markdown in a caption: {r['raw_markup']!r}")
+if r.get("no_legend"):
+    problems.append(f"pictures with data and no legend: {r['no_legend']}")
+if r.get("silent"):
+    problems.append(f"{r['silent']} sound players without a source")
 if problems:
     sys.exit(f"{name}: " + "; ".join(problems))
-print(f"{name}: {r['images']} pictures loaded, {r['width']} px wide, {r['height']} px tall, no debug text")
+print(f"{name}: {r['images']} pictures loaded, {r.get('sounds', 0)} sounds, {r['width']} px wide, {r['height']} px tall, no debug text or raw Markdown")
 PY
 }
 
-# The check must catch what it looks for: a page with a broken picture, a 2000 px table and
-# debug text.
+# The check must catch what it looks for: a page with a broken picture, a 2000 px table, debug
+# text and a caption of raw Markdown.
 bad="$root/$art/self-test"
 mkdir -p "$bad"
-printf '%s' '<!doctype html><html><body><img src="data:image/svg+xml;base64,PHN2Zz4=" alt="broken.svg"><table style="width:2000px"><tr><td>iterations Some(3)</td></tr></table></body></html>' > "$bad/report.html"
+printf '%s' '<!doctype html><html><body><img src="data:image/svg+xml;base64,PHN2Zz4=" alt="broken.svg"><table style="width:2000px"><tr><td>iterations Some(3)</td></tr></table><figure><figcaption>like `mimic durations`: α_j</figcaption></figure></body></html>' > "$bad/report.html"
 if verdict self-test "$(inspect "$bad/report.html")" 2>"$bad/verdict.txt"; then
   echo "the browser check passed a page made to fail it" >&2
   exit 1

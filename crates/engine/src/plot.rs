@@ -508,7 +508,7 @@ impl Chart {
         for note in &self.notes {
             let _ = write!(
                 svg,
-                r##"<text class="note" x="{:.1}" y="{:.1}" font-size="11" fill="#222">{}</text>"##,
+                r##"<text class="note" x="{:.1}" y="{:.1}" font-size="11" fill="#222" stroke="white" stroke-width="3" paint-order="stroke">{}</text>"##,
                 sx(note.x) + 5.0,
                 sy(note.y) - 5.0,
                 escape(&note.text)

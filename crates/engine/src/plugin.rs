@@ -157,6 +157,10 @@ pub struct RunFacts {
     pub first_motif: usize,
     /// When the learner judged itself converged, s.
     pub learner_converged_at_s: Option<f64>,
+    /// Where the teacher was re-made from, when it was (a recording, or what a camera saw of
+    /// a simulated teacher): the network the run plays is the one heard, not a configured one,
+    /// and a backend's pictures say so.
+    pub remade_from: Option<String>,
 }
 
 /// What a backend adds to a run's summary: its section of `summary.json` and the rows it wants

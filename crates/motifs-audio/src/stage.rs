@@ -472,15 +472,91 @@ fn write_audio_outputs(
     })
 }
 
-/// Log-frequency spectrograms (Goertzel at 48 frequencies from 80 Hz to 6 kHz) with the heard
-/// motif segmentation as a stripe under each.
+/// Axes of a spectrogram panel at `(x, y, w, h)` spanning `dur` seconds and 80 Hz – 6 kHz on a
+/// log scale: frequency ticks (100 Hz … 5 kHz) and time ticks with their titles.
+fn spectrogram_axes(svg: &mut String, (x, y, w, h): (f64, f64, f64, f64), dur: f64) {
+    let octaves = (6000.0f64 / 80.0).ln();
+    for (f, label) in [
+        (100.0, "100"),
+        (200.0, "200"),
+        (500.0, "500"),
+        (1000.0, "1k"),
+        (2000.0, "2k"),
+        (5000.0, "5k"),
+    ] {
+        let py = y + h * (1.0 - (f / 80.0f64).ln() / octaves);
+        let _ = write!(
+            svg,
+            r##"<line x1="{:.1}" y1="{py:.1}" x2="{x:.1}" y2="{py:.1}" stroke="#444"/><text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end">{label}</text>"##,
+            x - 4.0,
+            x - 6.0,
+            py + 4.0
+        );
+    }
+    let _ = write!(
+        svg,
+        r#"<text transform="translate(16,{:.1}) rotate(-90)" font-size="12" text-anchor="middle">frequency (Hz)</text>"#,
+        y + h / 2.0
+    );
+    for t in engine::plot::ticks(0.0, dur, 8) {
+        let px = x + t / dur.max(1e-9) * w;
+        let _ = write!(
+            svg,
+            r##"<line x1="{px:.1}" y1="{:.1}" x2="{px:.1}" y2="{:.1}" stroke="#444"/><text x="{px:.1}" y="{:.1}" font-size="11" text-anchor="middle">{}</text>"##,
+            y + h + 14.0,
+            y + h + 18.0,
+            y + h + 30.0,
+            engine::plot::tick_label(t)
+        );
+    }
+    let _ = write!(
+        svg,
+        r#"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="middle">time (s)</text>"#,
+        x + w / 2.0,
+        y + h + 48.0
+    );
+}
+
+/// The legend of the stripe's colours: one swatch per motif from `(x, y)`, as many rows as
+/// `height` holds (then "⋮ k more" and the last motif).
+fn motif_legend(svg: &mut String, x: f64, y: f64, height: f64, n: usize) {
+    let rows = ((height / 16.0).floor() as usize).max(2);
+    let shown: Vec<Option<usize>> = if n <= rows {
+        (0..n).map(Some).collect()
+    } else {
+        (0..rows - 2).map(Some).chain([None, Some(n - 1)]).collect()
+    };
+    for (row, motif) in shown.into_iter().enumerate() {
+        let ly = y + 16.0 * row as f64;
+        let _ = match motif {
+            Some(m) => write!(
+                svg,
+                r#"<g class="legend-entry"><rect x="{x:.1}" y="{:.1}" width="12" height="10" fill="{}"/><text x="{:.1}" y="{ly:.1}" font-size="11">motif {}</text></g>"#,
+                ly - 9.0,
+                color(m, n),
+                x + 18.0,
+                m + 1
+            ),
+            None => write!(
+                svg,
+                r#"<g class="legend-entry"><text x="{:.1}" y="{ly:.1}" font-size="11">⋮ {} more</text></g>"#,
+                x + 18.0,
+                n + 1 - rows
+            ),
+        };
+    }
+}
+
+/// Log-frequency spectrograms (Goertzel at 48 frequencies from 80 Hz to 6 kHz, darker is
+/// louder) with the heard motif segmentation as a stripe under each, axes with ticks and
+/// titles, and a legend of the stripe's motifs.
 pub fn spectrogram_svg(
     panels: &[(&str, &[f32], &[Segment])],
     rate: f64,
     n: usize,
     mark_s: Option<f64>,
 ) -> String {
-    let (w, ph, bins, cols) = (1100.0, 230.0, 48usize, 360usize);
+    let (w, ph, bins, cols) = (1100.0, 250.0, 48usize, 360usize);
     let h = ph * panels.len() as f64;
     let mut svg = format!(
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{h:.0}" viewBox="0 0 {w:.0} {h:.0}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"#
@@ -490,7 +566,8 @@ pub fn spectrogram_svg(
         .collect();
     for (p, (title, samples, segs)) in panels.iter().enumerate() {
         let oy = p as f64 * ph;
-        let (ox, pw, sh) = (60.0, w - 80.0, ph - 70.0);
+        // Left: frequency ticks and the axis title; right: the legend of motifs.
+        let (ox, pw, sh) = (72.0, w - 72.0 - 150.0, ph - 90.0);
         let dur = samples.len() as f64 / rate;
         let _ = write!(
             svg,
@@ -544,11 +621,11 @@ pub fn spectrogram_svg(
         }
         let _ = write!(
             svg,
-            r##"<rect x="{ox}" y="{:.1}" width="{pw}" height="{sh}" fill="none" stroke="#444"/><text x="8" y="{:.1}" font-size="10">6 kHz</text><text x="8" y="{:.1}" font-size="10">80 Hz</text>"##,
+            r##"<rect class="plot-area" x="{ox}" y="{:.1}" width="{pw}" height="{sh}" fill="none" stroke="#444"/>"##,
             oy + 28.0,
-            oy + 36.0,
-            oy + 28.0 + sh
         );
+        spectrogram_axes(&mut svg, (ox, oy + 28.0, pw, sh), dur);
+        motif_legend(&mut svg, ox + pw + 12.0, oy + 38.0, sh, n);
         for s in segs.iter() {
             let x0 = ox + s.start_s / dur * pw;
             let _ = write!(
@@ -570,12 +647,6 @@ pub fn spectrogram_svg(
                 oy + 40.0
             );
         }
-        let _ = write!(
-            svg,
-            r#"<text x="{:.1}" y="{:.1}" font-size="11" text-anchor="end">{dur:.1} s</text>"#,
-            ox + pw,
-            oy + sh + 60.0
-        );
     }
     svg.push_str("</svg>\n");
     svg

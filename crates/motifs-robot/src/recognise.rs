@@ -282,25 +282,38 @@ fn seen_picture(
     segments: &[HeardSegment],
     n: usize,
 ) -> String {
-    use engine::plot::{Chart, Interval, Series, color, figure};
+    use engine::plot::{Chart, Interval, Note, Series, color, figure};
     let (start, end) = (t[0], t[t.len() - 1]);
     let mut series = vec![Series::line(
         "seen",
         "#222",
         t.iter().zip(turn).map(|(&a, &b)| (a, b)).collect(),
     )];
-    for (k, c) in classes.iter().enumerate() {
+    // The table's turn rates in grey, each named where it starts: the colours belong to the
+    // motifs of the stripe, whose legend follows.
+    let mut notes = Vec::new();
+    for c in classes {
         series.push(Series::dashed(
             class_name(c),
-            color(k, classes.len() + 1),
+            "#888",
             vec![(start, c.1), (end, c.1)],
         ));
+        notes.push(Note {
+            x: start,
+            y: c.1,
+            text: class_name(c),
+        });
     }
+    // Legend entries only (no points): the stripe's motif colours.
+    series.extend(
+        (0..n).map(|m| Series::line(format!("stripe: M{}", m + 1), color(m, n), Vec::new())),
+    );
     let chart = Chart {
-        title: "The path's turn rate (from its speed and curvature) and the motifs found in it; dashed: the table's turn rates".into(),
+        title: "The path's turn rate (from its speed and curvature) and the motifs found in it; grey dashed: the table's turn rates".into(),
         x_label: "time (s)".into(),
         y_label: "turn rate (rad/s)".into(),
         series,
+        notes,
         stripe: segments
             .iter()
             .map(|s| Interval {

@@ -233,7 +233,7 @@ impl Stage for RobotStage {
         facts: &RunFacts,
         out: &mut OutputDir,
     ) -> Result<Option<Section>, WriteError> {
-        let metric = write_robot_outputs(out, &self, facts.period_s, facts.periods, self.seed)?;
+        let metric = write_robot_outputs(out, &self, facts)?;
         let report = vec![
             (
                 "D at each period (1/m)".to_string(),
@@ -416,10 +416,9 @@ fn runs(motifs: impl Iterator<Item = usize>, from: usize, to: usize) -> Vec<(usi
 fn write_robot_outputs(
     dir: &mut OutputDir,
     stage: &RobotStage,
-    period_s: f64,
-    periods: usize,
-    seed: u64,
+    facts: &RunFacts,
 ) -> Result<MetricSummary, WriteError> {
+    let (period_s, periods, seed) = (facts.period_s, facts.periods, stage.seed);
     let cfg = &stage.cfg;
     let empty = Vec::new();
     let tp = stage.teacher.behaviour();
@@ -544,7 +543,15 @@ fn write_robot_outputs(
     };
     dir.write(
         "paths.svg",
-        paths_svg(cfg, tp, if with_learner { lp } else { &[] }, &d).as_bytes(),
+        paths_svg(
+            cfg,
+            tp,
+            if with_learner { lp } else { &[] },
+            &d,
+            floor,
+            facts.remade_from.as_deref(),
+        )
+        .as_bytes(),
     )?;
     Ok(metric)
 }
@@ -583,12 +590,16 @@ fn write_rosbag(
 
 /// Like the paper's Fig. 5: teacher and learner paths side by side at the same scale (the
 /// arena and everything either robot drove), axes in metres, coloured by motif and fading with
-/// age, one legend under both, and D(t) below.
+/// age, one legend under both, and D(t) below with its noise `floor` (D between two observed
+/// copies of the teacher's own path) dashed; `remade_from` names where a re-made teacher was
+/// heard.
 pub fn paths_svg(
     cfg: &RobotConfig,
     teacher: &[PathSample],
     learner: &[PathSample],
     d: &[(f64, f64)],
+    floor: f64,
+    remade_from: Option<&str>,
 ) -> String {
     let n = cfg.motifs.len();
     let (aw, ah) = (cfg.arena_m[0], cfg.arena_m[1]);
@@ -625,7 +636,13 @@ pub fn paths_svg(
     let mut svg = format!(
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>"#
     );
-    for (k, (title, path)) in [("A  teacher", teacher), ("B  learner", learner)]
+    // A teacher re-made from what was seen is labelled so: it is the network heard in the
+    // take, driven from where the take starts.
+    let teacher_title = match remade_from {
+        Some(file) => format!("A  teacher, re-made from {file}"),
+        None => "A  teacher".to_string(),
+    };
+    for (k, (title, path)) in [(teacher_title.as_str(), teacher), ("B  learner", learner)]
         .into_iter()
         .enumerate()
     {
@@ -661,7 +678,8 @@ pub fn paths_svg(
             }
             let (x, y) = px(&path[j]);
             let _ = write!(pts, "{x:.1},{y:.1}");
-            let opacity = 0.15 + 0.85 * path[i].t / end;
+            // From 0.35: the first loops stay visible (a learner's first circle is its story).
+            let opacity = 0.35 + 0.65 * path[i].t / end;
             let _ = write!(
                 svg,
                 r#"<polyline points="{pts}" fill="none" stroke="{}" stroke-width="2" stroke-opacity="{opacity:.2}"/>"#,
@@ -698,10 +716,25 @@ pub fn paths_svg(
         );
     }
     let chart = Chart {
-        title: "C  curvature distance D(t) between teacher and learner (paper eq. 26)".into(),
+        title: "C  curvature distance D(t) between teacher and learner (paper eq. 26); dashed: the noise floor".into(),
         x_label: "time (s)".into(),
         y_label: "D (1/m)".into(),
-        series: vec![Series::line("D(t)", "#222", d.to_vec())],
+        series: {
+            let mut series = vec![Series::line("D(t)", "#222", d.to_vec())];
+            if let (Some(first), Some(last)) = (d.first(), d.last())
+                && floor.is_finite()
+            {
+                series.push(Series::line(
+                    "noise floor",
+                    "#d62728",
+                    vec![(first.0, floor), (last.0, floor)],
+                ));
+                series.last_mut().expect("just pushed").style = engine::plot::Style::Dashed;
+            }
+            series
+        },
+        // D is a distance: its axis starts at 0.
+        y_include: Some((0.0, 0.0)),
         ..Default::default()
     };
     chart.render_into(&mut svg, 0.0, panel_h, width, chart_h);
