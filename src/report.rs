@@ -243,7 +243,7 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)], sounds: &[S
         let text = caption(name).unwrap_or("");
         let _ = write!(
             html,
-            "<figure><img src=\"data:image/svg+xml;base64,{}\" alt=\"{}\"><figcaption><b>{}</b>{}{}</figcaption></figure>",
+            "<figure><img src=\"data:image/svg+xml;base64,{}\" alt=\"{}\"><figcaption><b><code>{}</code></b>{}{}</figcaption></figure>",
             base64(svg.as_bytes()),
             escape(name),
             escape(name),
@@ -256,7 +256,7 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)], sounds: &[S
     for name in sounds {
         let _ = write!(
             html,
-            "<figure class=\"sound\"><audio controls preload=\"none\" src=\"{}\"></audio><figcaption><b>{}</b>. {}</figcaption></figure>",
+            "<figure class=\"sound\"><audio controls preload=\"none\" src=\"{}\"></audio><figcaption><b><code>{}</code></b>. {}</figcaption></figure>",
             escape(name),
             escape(name),
             caption_html(sound_caption(name))
