@@ -64,7 +64,7 @@ fn assert_pictures_read_well(out: &Path) {
         );
         let name = path.file_name().unwrap().to_str().unwrap();
         assert!(
-            report.contains(&format!("<b>{name}</b>")),
+            report.contains(&format!("<b><code>{name}</code></b>")),
             "{name} not in the report"
         );
     }
