@@ -59,7 +59,8 @@ r = s["recording"]
 assert r["heard_order"] == [1, 3, 5, 2, 4], r["heard_order"]
 errs = [abs(d - w) / w for d, w in zip(r["heard_durations_s"], want)]
 assert max(errs) < 0.05, (r["heard_durations_s"], want)
-assert s["learner"]["order"] == [1, 3, 5, 2, 4], s["learner"]["order"]
+cycle = lambda o: o[o.index(1):] + o[:o.index(1)]  # the order from motif 1: a re-made teacher starts where its take starts
+assert cycle(s["learner"]["order"]) == [1, 3, 5, 2, 4], s["learner"]["order"]
 print(f"espeak-ng syllables ({sys.argv[2]}): order {' → '.join(map(str, r['heard_order']))}, "
       f"durations within {100 * max(errs):.2f} % ({r['why'][:28]}…)")
 PY

@@ -25,7 +25,8 @@ for case in "proportional 0.02" "additive 0.03" "flicker 0.03"; do
 import json, sys
 s, truth, label = json.load(open(sys.argv[1])), json.loads(sys.argv[2]), sys.argv[3]
 l = s["learner"]
-assert l["order"] == truth["order"] and s["rewiring"]["converged"], (l["order"], truth["order"])
+cycle = lambda o: o[o.index(1):] + o[:o.index(1)]  # the order from motif 1: a re-made teacher starts where its take starts
+assert cycle(l["order"]) == cycle(truth["order"]) and s["rewiring"]["converged"], (l["order"], truth["order"])
 errs = [abs(a - b) / b for a, b in zip(l["durations_s"], truth["durations_s"])]
 assert max(errs) < 0.02, errs
 noise = l["noise"]
@@ -41,7 +42,8 @@ python3 - "$work/melody/summary.json" "$truth" <<'PY'
 import json, sys
 s, truth = json.load(open(sys.argv[1])), json.loads(sys.argv[2])
 r = s["recording"]["rhythm"]
-assert s["learner"]["order"] == truth["order"], s["learner"]["order"]
+cycle = lambda o: o[o.index(1):] + o[:o.index(1)]  # the order from motif 1: a re-made teacher starts where its take starts
+assert cycle(s["learner"]["order"]) == cycle(truth["order"]), s["learner"]["order"]
 errs = [abs(a - b) / b for a, b in zip(s["learner"]["durations_s"], truth["durations_s"])]
 # The player's ±5 % jitter alone leaves a median over 7 cycles about 1.5 % from the clean note.
 assert max(errs) < 0.03, errs
@@ -82,7 +84,8 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 want = [0.40, 0.20, 0.30, 0.20, 0.60, 0.30]
 r = s["recording"]["rhythm"]
-assert s["learner"]["order"] == [1, 4, 2, 6, 3, 5], s["learner"]["order"]
+cycle = lambda o: o[o.index(1):] + o[:o.index(1)]  # the order from motif 1: a re-made teacher starts where its take starts
+assert cycle(s["learner"]["order"]) == [1, 4, 2, 6, 3, 5], s["learner"]["order"]
 errs = [abs(a - b) / b for a, b in zip(s["learner"]["durations_s"], want)]
 assert max(errs) < 0.02, errs
 whats = sorted(a["what"] for a in r["set_aside"])

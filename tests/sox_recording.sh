@@ -48,7 +48,8 @@ want = {1: 0.40, 2: 0.20, 3: 0.30, 4: 0.20, 5: 0.60, 6: 0.30}
 r = s["recording"]
 assert r["listening"] == "segmentation", r["why"]
 order = s["learner"]["order"]
-assert order == [1, 4, 2, 6, 3, 5], order
+cycle = lambda o: o[o.index(1):] + o[:o.index(1)]  # the order from motif 1: a re-made teacher starts where its take starts
+assert cycle(order) == [1, 4, 2, 6, 3, 5], order
 errs = [abs(d - want[j + 1]) / want[j + 1] for j, d in enumerate(s["learner"]["durations_s"])]
 assert max(errs) < 0.05, errs
 print(f"sox recording ({sys.argv[2]}): order {order}, durations within {100 * max(errs):.2f} %, heard as {r['listening']}")

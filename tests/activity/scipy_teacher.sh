@@ -32,7 +32,8 @@ truth = json.loads(sys.argv[2])
 order, alpha = truth["order"], truth["alpha"]
 learned = s["learner"]["order"]
 assert s["recording"]["heard_order"] == order, (s["recording"]["heard_order"], order)
-assert learned == order and s["rewiring"]["converged"], (learned, order)
+cycle = lambda o: o[o.index(1):] + o[:o.index(1)]  # the order from motif 1: a re-made teacher starts where its take starts
+assert cycle(learned) == cycle(order) and s["rewiring"]["converged"], (learned, order)
 gamma = s["learner"]["gamma"]
 err = max(abs(g - a) for g, a in zip(gamma, alpha))
 assert err < 1e-4, (gamma, alpha)
