@@ -169,18 +169,17 @@ impl Stage for LedStage {
                     / window.max(1) as f64
             })
             .fold(0.0, f64::max);
-        Ok(Some(Section {
-            key: "led",
-            value: serde_json::json!({
-                "frames": self.teacher.frames.len(),
-                "rate_hz": rate,
-                "agreement_last_period": agree,
-            }),
-            report: vec![(
-                "LED strips agree (last period)".into(),
-                format!("{agree:.3}"),
-            )],
-        }))
+        Ok(Some(
+            Section::new(
+                "led",
+                serde_json::json!({
+                    "frames": self.teacher.frames.len(),
+                    "rate_hz": rate,
+                    "agreement_last_period": agree,
+                }),
+            )
+            .row("LED strips agree (last period)", format!("{agree:.3}")),
+        ))
     }
 }
 

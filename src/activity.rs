@@ -10,7 +10,7 @@
 //! the cycle most hand-overs follow, the durations the medians over the cycles that fit
 //! ([`engine::rhythm`]: hand-overs against the cycle and cycles set aside are reported).
 
-use engine::plugin::{HeardRecording, HeardSegment, Listening};
+use engine::plugin::{Recognised, Segment};
 use std::path::Path;
 use wlc::ActivityTrace;
 
@@ -80,7 +80,7 @@ fn header_of(path: &Path, cells: &[String]) -> Result<usize, String> {
 /// A value that is not a finite number, time that does not advance evenly (a gap, a step
 /// back), a row with another number of columns, a neuron that is never on, switches that do
 /// not follow one cycle, fewer than two complete periods; each names the file and the line.
-pub fn read(path: &Path, n: usize) -> Result<HeardRecording, String> {
+pub fn read(path: &Path, n: usize) -> Result<Recognised, String> {
     let mut table = engine::table::Table::open(path, engine::input::TABLE_BYTES)?;
     let found = header_of(path, table.header())?;
     if found != n {
@@ -145,23 +145,17 @@ pub fn read(path: &Path, n: usize) -> Result<HeardRecording, String> {
     }
     let rhythm =
         engine::rhythm::rhythm(&segments, n).map_err(|m| format!("{}: {m}", path.display()))?;
-    let (order, durations_s) = (rhythm.order.clone(), rhythm.durations_s.clone());
-    Ok(HeardRecording {
-        file: path.to_path_buf(),
-        order,
-        durations_s,
-        rhythm: Some(rhythm),
-        frame_rate_hz: 1.0 / h,
+    let mut heard = Recognised::new(
+        path,
+        rhythm.order.clone(),
+        rhythm.durations_s.clone(),
         segments,
-        glide_s: 0.0,
-        listening: Listening::Activity,
-        why: "a recorded activity x(t): the learner watches it as it watches a simulated teacher's"
-            .into(),
-        sample_rate_hz: (1.0 / h).round() as u32,
-        trace,
-        look_alike: Vec::new(),
-        picture: None,
-    })
+    )
+    .observed(trace, 1.0 / h, 0.0)
+    .why("a recorded activity x(t): the learner watches it as it watches a simulated teacher's")
+    .rate_hz(1.0 / h);
+    heard.rhythm = Some(rhythm);
+    Ok(heard)
 }
 
 /// The last sample's time against the ones before: increasing, at the spacing of the first
@@ -189,7 +183,7 @@ fn check_time(t: &[f64]) -> Result<(), String> {
 /// The runs of the neuron that is on. A switch is detected with the hysteresis and dated where
 /// the two activities cross, by linear interpolation between the samples around the crossing
 /// (so the on-times do not depend on the sampling grid to first order).
-fn winners(trace: &ActivityTrace, margin: f64) -> Vec<HeardSegment> {
+fn winners(trace: &ActivityTrace, margin: f64) -> Vec<Segment> {
     let mut segments = Vec::new();
     let Some(first) = trace.x.first() else {
         return segments;
@@ -211,7 +205,7 @@ fn winners(trace: &ActivityTrace, margin: f64) -> Vec<HeardSegment> {
                 trace.t[m] + (trace.t[m + 1] - trace.t[m]) * (-a / (b - a))
             };
             let at = at.max(start);
-            segments.push(HeardSegment {
+            segments.push(Segment {
                 motif: on,
                 start_s: start,
                 end_s: at,
@@ -219,7 +213,7 @@ fn winners(trace: &ActivityTrace, margin: f64) -> Vec<HeardSegment> {
             (on, start) = (lead, at);
         }
     }
-    segments.push(HeardSegment {
+    segments.push(Segment {
         motif: on,
         start_s: start,
         end_s: *trace.t.last().unwrap_or(&start),
@@ -235,9 +229,9 @@ fn argmax(x: &[f64]) -> usize {
 
 /// The runs with every run shorter than `min_s` merged away: a flicker between two runs of
 /// one motif joins them; one between two motifs gives its time to the run before.
-fn without_flicker(segments: Vec<HeardSegment>, min_s: f64) -> Vec<HeardSegment> {
+fn without_flicker(segments: Vec<Segment>, min_s: f64) -> Vec<Segment> {
     let last = segments.len().saturating_sub(1);
-    let mut out: Vec<HeardSegment> = Vec::with_capacity(segments.len());
+    let mut out: Vec<Segment> = Vec::with_capacity(segments.len());
     for (k, s) in segments.into_iter().enumerate() {
         let short = s.end_s - s.start_s < min_s && k > 0 && k < last;
         match out.last_mut() {

@@ -405,6 +405,12 @@ fn check_command(
 ) -> Result<()> {
     let cfg = crate::config::Config::load_with(path, registry)?;
     let plan = crate::plan::plan(&cfg, allow_large)?;
+    // The devices built as `run` builds them: a backend that disagrees with itself fails here.
+    drop(crate::session::staged(
+        &cfg,
+        cfg.learner.is_some(),
+        plan.teacher.network.len(),
+    )?);
     if json {
         let t = &plan.teacher;
         let order = t.network.pathway().order();

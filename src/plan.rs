@@ -191,7 +191,7 @@ fn seen(cfg: &Config, allow_large: bool) -> Result<Prepared> {
 fn read_stopping(
     cfg: &Config,
     file: &std::path::Path,
-) -> Result<Option<std::result::Result<engine::plugin::HeardRecording, String>>> {
+) -> Result<Option<std::result::Result<engine::plugin::Recognised, String>>> {
     let owned = cfg.clone();
     let file = file.to_path_buf();
     let (tx, rx) = std::sync::mpsc::channel();

@@ -70,17 +70,8 @@ pub fn caption(file: &str) -> Option<&'static str> {
         "graph.svg" => {
             "Learning of the teacher's graph, like the paper's Fig. 4. First panel: every possible connection and the number of possible orders (n − 1)!. Then one panel per rewiring iteration: red arrows newly found connections, light red ones found before, grey dashed wrong ones; under each, the learner's wiring as its cycles."
         }
-        "paths.svg" => {
-            "Teacher (A) and learner (B) paths in the arena at the same scale, like the paper's Fig. 5A–B; colour is the motif being driven, brightness grows with time. C: the curvature distance D(t) between them (the paper's eq. 26), with the noise floor: D between two observed copies of the teacher's own path."
-        }
-        "curvature.svg" => {
-            "Like the inset of the paper's Fig. 5C: the learner's path curvature (blue) with the teacher's superimposed (orange) in three windows, shifted by the lag D(t) picks; they coincide more as the learner learns. Numbers: `curvature.csv`."
-        }
         "seen.svg" => {
             "What was recognised in the recorded or watched teacher: the segmentation into motifs (the stripe, coloured as the legend's motifs) over what it was read from — the recording's spectrogram, or the path's turn rate with the motif table's turn rates dashed. Where the take was read as a rhythm, two panels under it: each cycle's period (red: cycles set aside, listed in `summary.json`'s `recording.rhythm.set_aside`; dashed: the tempo's trend) and each motif's on-times over the cycles kept with its median (dashed) and spread."
-        }
-        "spectrogram.svg" => {
-            "Teacher (A) and learner (B) sound as log-frequency spectrograms (frequency against time, darker is louder), with the motifs heard in them as a stripe underneath."
         }
         _ => return None,
     })
@@ -89,7 +80,15 @@ pub fn caption(file: &str) -> Option<&'static str> {
 /// The page: the key numbers of `summary`, every picture with its caption, the paper cited.
 ///
 /// `sounds` are the run's WAV files by name, given players that play them from beside the page.
-pub fn report_html(summary: &Summary, pictures: &[(String, String)], sounds: &[String]) -> String {
+///
+/// `captions` are (file, caption) pairs a backend gave ([`engine::plugin::Section::caption`],
+/// a recognition's picture): they come before the report's own words.
+pub fn report_html(
+    summary: &Summary,
+    pictures: &[(String, String)],
+    sounds: &[String],
+    captions: &[(String, String)],
+) -> String {
     let mut t = String::new();
     let s = summary;
     row(&mut t, "config", s.config.path.clone());
@@ -240,7 +239,11 @@ pub fn report_html(summary: &Summary, pictures: &[(String, String)], sounds: &[S
         escape(&s.config.path)
     );
     for (name, svg) in pictures {
-        let text = caption(name).unwrap_or("");
+        let given = captions
+            .iter()
+            .find(|(f, _)| f == name)
+            .map(|(_, c)| c.as_str());
+        let text = given.or_else(|| caption(name)).unwrap_or("");
         let _ = write!(
             html,
             "<figure><img src=\"data:image/svg+xml;base64,{}\" alt=\"{}\"><figcaption><b><code>{}</code></b>{}{}</figcaption></figure>",
@@ -387,10 +390,7 @@ mod tests {
             "durations.svg",
             "learning.svg",
             "graph.svg",
-            "paths.svg",
-            "curvature.svg",
             "seen.svg",
-            "spectrogram.svg",
         ] {
             let html = super::caption_html(super::caption(file).unwrap());
             let outside_code: String = html

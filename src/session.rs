@@ -111,12 +111,7 @@ pub fn run_observed(
         )?,
     };
     let seed = cfg.learner.as_ref().map_or(0, |l| l.seed);
-    let mut stage = cfg.backend.as_ref().map(|b| {
-        b.backend.stage(&StageSetup {
-            learner: section.is_some(),
-            seed,
-        })
-    });
+    let mut stage = staged(cfg, section.is_some(), n)?;
     let gamma0 = section.map_or_else(Vec::new, |s| s.gamma0(n));
     let (staging, root) = Staging::begin_reading(out, &cfg.inputs())?;
     let dir = OutputDir::create(&root)?;
@@ -196,6 +191,26 @@ pub fn run_observed(
         seed,
         extra_section: None,
     })
+}
+
+/// The backend's devices for a run of `cfg` with `n` motifs (a learner's too when `learner`),
+/// checked against the run ([`engine::plugin::stage_checked`]); `None` without a backend.
+///
+/// # Errors
+/// A backend whose motif count, devices or rates disagree with the run, located at
+/// `backend.kind`.
+pub fn staged(
+    cfg: &Config,
+    learner: bool,
+    n: usize,
+) -> Result<Option<Box<dyn engine::plugin::Stage>>> {
+    let Some(b) = cfg.backend.as_ref() else {
+        return Ok(None);
+    };
+    let seed = cfg.learner.as_ref().map_or(0, |l| l.seed);
+    engine::plugin::stage_checked(b.backend.as_ref(), &StageSetup { learner, seed }, n)
+        .map(Some)
+        .map_err(|why| cfg.infeasible("backend.kind", format!("kind {:?}: {why}", b.kind)))
 }
 
 /// `file` as a link from a page in `dir` (`../../configs/recordings/take.wav`), `None` when
@@ -326,6 +341,7 @@ pub(crate) fn finish_run(f: Finish<'_>) -> Result<RunResult> {
         );
         (summary.learner, summary.rewiring, summary.timing) = (Some(ls), Some(rs), Some(ts));
     }
+    let mut captions: Vec<(String, String)> = Vec::new();
     if let Some(st) = stage {
         let facts = RunFacts {
             period_s: teacher.period_s(),
@@ -348,6 +364,7 @@ pub(crate) fn finish_run(f: Finish<'_>) -> Result<RunResult> {
                 .backend
                 .insert(section.key.to_string(), section.value);
             summary.backend_report = section.report;
+            captions = section.captions;
         }
     }
     activity.finish(&mut dir)?;
@@ -361,6 +378,13 @@ pub(crate) fn finish_run(f: Finish<'_>) -> Result<RunResult> {
         });
     if let Some(picture) = seen {
         dir.write("seen.svg", picture.as_bytes())?;
+        if let Some(c) = prepared
+            .heard
+            .as_ref()
+            .and_then(|h| h.picture_caption.clone())
+        {
+            captions.push(("seen.svg".into(), c));
+        }
     }
     if let Some((key, value)) = extra_section {
         summary.backend.insert(key.to_string(), value);
@@ -392,7 +416,7 @@ pub(crate) fn finish_run(f: Finish<'_>) -> Result<RunResult> {
     }
     dir.write(
         "report.html",
-        crate::report::report_html(&summary, &pictures, &sounds).as_bytes(),
+        crate::report::report_html(&summary, &pictures, &sounds, &captions).as_bytes(),
     )?;
     drop(dir);
     staging.commit()?;

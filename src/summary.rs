@@ -6,7 +6,7 @@ use crate::metrics;
 use crate::recorder::Recorder;
 use crate::teacher::Teacher;
 use engine::Outcome;
-use engine::plugin::{HeardRecording, Listening};
+use engine::plugin::{Listening, Recognised};
 use learning::{Learner, Phase};
 use serde::Serialize;
 use wlc::{Couplings, Network, Pathway, measure_durations};
@@ -265,8 +265,9 @@ pub struct LearnedConfig {
 pub struct RecordingSummary {
     /// The file.
     pub file: String,
-    /// Its sample rate, Hz.
-    pub sample_rate_hz: u32,
+    /// The rate of what it holds (audio samples, a path's rows), per second, rounded;
+    /// `null` for a file of events (MIDI).
+    pub sample_rate_hz: Option<u32>,
     /// "activity" (case a) or "segmentation" (case b).
     pub listening: Listening,
     /// Why that case.
@@ -295,10 +296,10 @@ pub struct RecordingSummary {
 
 impl RecordingSummary {
     /// The summary of what was heard.
-    pub fn of(h: &HeardRecording) -> Self {
+    pub fn of(h: &Recognised) -> Self {
         Self {
             file: h.file.display().to_string(),
-            sample_rate_hz: h.sample_rate_hz,
+            sample_rate_hz: h.source_rate_hz.map(|r| r.round() as u32),
             listening: h.listening,
             why: h.why.clone(),
             glide_s: h.glide_s,

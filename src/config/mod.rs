@@ -9,7 +9,7 @@ mod sections;
 use crate::error::{MimicError, Result};
 use crate::registry::Registry;
 use engine::config::{BackendTable, Location, Source};
-use engine::plugin::{Backend, HeardRecording};
+use engine::plugin::{Backend, Recognised};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -247,7 +247,7 @@ pub struct Prepared {
     /// The teacher's order and rhythm.
     pub teacher: TeacherConfig,
     /// What was heard in `teacher.recording`.
-    pub heard: Option<HeardRecording>,
+    pub heard: Option<Recognised>,
 }
 
 impl Prepared {
@@ -255,7 +255,7 @@ impl Prepared {
     ///
     /// # Errors
     /// An order that is not one cycle through every motif, in words.
-    pub fn of_heard(heard: HeardRecording) -> std::result::Result<Self, String> {
+    pub fn of_heard(heard: Recognised) -> std::result::Result<Self, String> {
         // The re-made teacher starts where the take starts, so that it plays (or drives) in
         // step with the recording rather than from another point of the same cycle: its order
         // from the motif on at the take's start — the first segment's, or, when the take opens
@@ -434,10 +434,21 @@ impl Config {
             (TeacherInput::Recording { .. }, _) => {
                 let rec = recording.map_or(0..0, Spanned::span);
                 let readers = registry.recording_readers().join(", ");
+                // A plug-in author's slip named for them: a kind that says it reads none.
+                let why = raw.backend.as_ref().map_or(String::new(), |b| {
+                    let kind = b.get_ref().kind.get_ref();
+                    if registry.get(kind).is_some() {
+                        format!(
+                            "; kind {kind:?} reads none (its Plugin::reads_recordings() is false)"
+                        )
+                    } else {
+                        String::new()
+                    }
+                });
                 return Ok(src.error(
                     rec,
                     "backend",
-                    format!("{recording_key} needs a [backend] whose kind can read recordings ({readers}), with the motifs to look or listen for"),
+                    format!("{recording_key} needs a [backend] whose kind can read recordings ({readers}), with the motifs to look or listen for{why}"),
                 )?);
             }
         };
@@ -586,11 +597,19 @@ impl Config {
                     key: (*key).into(),
                     message,
                 };
-                let reader = self.backend.as_ref().map(|b| &b.backend);
-                let heard = match reader.and_then(|b| b.read_recording(file)) {
+                // Checked once here for every backend: a FIFO would block its reader for
+                // ever, a device stream without end.
+                engine::input::check_file(file, engine::input::RECORDING_BYTES).map_err(located)?;
+                let reader = self.backend.as_ref();
+                let heard = match reader.and_then(|b| b.backend.read_recording(file)) {
                     Some(Ok(h)) => h,
                     Some(Err(message)) => return Err(located(message)),
-                    None => return Err(located("the backend cannot read recordings".into())),
+                    None => {
+                        let kind = reader.map_or("none", |b| b.kind.as_str());
+                        return Err(located(format!(
+                            "the backend kind {kind:?} reads no recordings (its Backend::read_recording returns None)"
+                        )));
+                    }
                 };
                 Prepared::of_heard(heard).map_err(located)
             }

@@ -252,6 +252,92 @@ impl<'a> Source<'a> {
         }
     }
 
+    /// An optional whole number in `allowed`, else `default` (TOML integers: `velocity = 100`;
+    /// `100.0` is refused as not an integer by the deserializer, located).
+    ///
+    /// ```
+    /// use engine::config::Source;
+    /// let text = "[backend]\nvelocity = 300\n";
+    /// #[derive(serde::Deserialize)]
+    /// struct B { velocity: Option<toml::Spanned<i64>> }
+    /// #[derive(serde::Deserialize)]
+    /// struct C { backend: B }
+    /// let c: C = toml::from_str(text).unwrap();
+    /// let src = Source::new("c.toml".as_ref(), text);
+    /// let e = src.integer("backend.velocity", &c.backend.velocity, 100, 1..=127).unwrap_err();
+    /// assert_eq!(e.to_string(), "c.toml:2:12: backend.velocity: 300 is out of range: allowed 1 to 127");
+    /// assert_eq!(src.integer("backend.program", &None, 0, 0..=127).unwrap(), 0);
+    /// ```
+    ///
+    /// # Errors
+    /// A value outside `allowed`.
+    pub fn integer(
+        &self,
+        key: &str,
+        v: &Option<Spanned<i64>>,
+        default: i64,
+        allowed: std::ops::RangeInclusive<i64>,
+    ) -> Result<i64> {
+        match v {
+            None => Ok(default),
+            Some(s) => self.in_range(key, s, &allowed),
+        }
+    }
+
+    /// A list of whole numbers, each in `allowed`, with between `min_len` and `max_len`
+    /// entries (`notes = [60, 64, 67]`).
+    ///
+    /// # Errors
+    /// A list too short or too long, or an entry outside `allowed` (named by its index).
+    pub fn integers(
+        &self,
+        key: &str,
+        list: &Spanned<Vec<Spanned<i64>>>,
+        len: std::ops::RangeInclusive<usize>,
+        allowed: std::ops::RangeInclusive<i64>,
+    ) -> Result<Vec<i64>> {
+        let values = list.get_ref();
+        if !len.contains(&values.len()) {
+            return self.error(
+                list.span(),
+                key,
+                format!(
+                    "has {} entries: allowed {} to {}",
+                    values.len(),
+                    len.start(),
+                    len.end()
+                ),
+            );
+        }
+        values
+            .iter()
+            .enumerate()
+            .map(|(j, v)| self.in_range(&format!("{key}[{j}]"), v, &allowed))
+            .collect()
+    }
+
+    fn in_range(
+        &self,
+        key: &str,
+        v: &Spanned<i64>,
+        allowed: &std::ops::RangeInclusive<i64>,
+    ) -> Result<i64> {
+        let x = *v.get_ref();
+        if allowed.contains(&x) {
+            Ok(x)
+        } else {
+            self.error(
+                v.span(),
+                key,
+                format!(
+                    "{x} is out of range: allowed {} to {}",
+                    allowed.start(),
+                    allowed.end()
+                ),
+            )
+        }
+    }
+
     /// A per-motif list: exactly `n` entries, each satisfying `ok`.
     ///
     /// # Errors

@@ -12,6 +12,11 @@ pub const CONFIG_BYTES: u64 = 16 << 20;
 /// three times this in memory.
 pub const TABLE_BYTES: u64 = 512 << 20;
 
+/// A recording's limit (a WAV take, a path, a MIDI file), bytes: the engine checks a config's
+/// `teacher.recording` against it (and that it is a regular file) before any backend's
+/// [`crate::plugin::Backend::read_recording`] opens it.
+pub const RECORDING_BYTES: u64 = 2 << 30;
+
 /// Check that `path` is a regular file of at most `max_bytes` (links are followed).
 ///
 /// ```

@@ -44,6 +44,12 @@ pub mod table;
 pub mod teacher;
 pub mod watch;
 
+// What a backend's code names: with these it depends on `mimic-engine` and `serde` alone.
+pub use serde_json;
+pub use toml;
+pub use toml::Spanned;
+pub use wlc;
+
 pub use clock::Clock;
 pub use error::{EngineError, Result};
 pub use observation::{Observation, normal};

@@ -13,6 +13,22 @@ pub struct WriteError {
     pub source: std::io::Error,
 }
 
+impl WriteError {
+    /// A file that could not be made for a reason of the backend's own (an encoder's error,
+    /// not the file system's), e.g. `WriteError::other(out.root().join("teacher.mid"), e)`.
+    ///
+    /// ```
+    /// let e = engine::WriteError::other("out/teacher.mid", "more than 65535 tracks");
+    /// assert_eq!(e.to_string(), "cannot write out/teacher.mid: more than 65535 tracks");
+    /// ```
+    pub fn other(path: impl Into<PathBuf>, why: impl std::fmt::Display) -> Self {
+        Self {
+            path: path.into(),
+            source: std::io::Error::other(why.to_string()),
+        }
+    }
+}
+
 /// Result of writing outputs.
 pub type Result<T> = std::result::Result<T, WriteError>;
 

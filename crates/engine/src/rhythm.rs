@@ -12,7 +12,7 @@
 //! timing) and the tempo drift over the take (the least-squares trend of the kept cycles'
 //! periods).
 
-use crate::plugin::HeardSegment;
+use crate::plugin::Segment;
 
 /// A motif's on-time this many times its median (or below its inverse) sets its cycle aside.
 pub const STRETCH: f64 = 1.5;
@@ -77,14 +77,14 @@ pub struct Rhythm {
 /// segment are taken as cut by the take's ends.
 ///
 /// ```
-/// use engine::plugin::HeardSegment;
+/// use engine::plugin::Segment;
 /// // 1 → 2 → 3, each 2 s, for six cycles; motif 2 held 4 s once, and a flicker to 3 at t = 5.
 /// let mut segs = Vec::new();
 /// let mut t = 0.0;
 /// for c in 0..6 {
 ///     for m in 0..3 {
 ///         let d = if c == 3 && m == 1 { 4.0 } else { 2.0 };
-///         segs.push(HeardSegment { motif: m, start_s: t, end_s: t + d });
+///         segs.push(Segment { motif: m, start_s: t, end_s: t + d });
 ///         t += d;
 ///     }
 /// }
@@ -98,7 +98,7 @@ pub struct Rhythm {
 /// # Errors
 /// A motif never on, successors that do not make one cycle through all n, fewer than two
 /// complete cycles that fit.
-pub fn rhythm(segments: &[HeardSegment], n: usize) -> Result<Rhythm, String> {
+pub fn rhythm(segments: &[Segment], n: usize) -> Result<Rhythm, String> {
     if let Some(j) = (0..n).find(|&j| !segments.iter().any(|s| s.motif == j)) {
         return Err(format!("motif {} is never on", j + 1));
     }
@@ -157,9 +157,8 @@ pub fn rhythm(segments: &[HeardSegment], n: usize) -> Result<Rhythm, String> {
     let starts: Vec<usize> = (1..segments.len())
         .filter(|&k| segments[k].motif == 0)
         .collect();
-    let cycles: Vec<&[HeardSegment]> = starts.windows(2).map(|w| &segments[w[0]..w[1]]).collect();
-    let fits =
-        |c: &[HeardSegment]| c.len() == n && c.iter().zip(&order).all(|(s, &m)| s.motif == m);
+    let cycles: Vec<&[Segment]> = starts.windows(2).map(|w| &segments[w[0]..w[1]]).collect();
+    let fits = |c: &[Segment]| c.len() == n && c.iter().zip(&order).all(|(s, &m)| s.motif == m);
     let mut on_times = vec![Vec::new(); n];
     for c in cycles.iter().filter(|c| fits(c)) {
         for s in *c {
@@ -240,9 +239,9 @@ impl Rhythm {
     /// drift's trend, and each motif's on-times over the cycles kept with its median.
     ///
     /// ```
-    /// use engine::plugin::HeardSegment;
-    /// let segs: Vec<HeardSegment> = (0..20)
-    ///     .map(|k| HeardSegment { motif: k % 3, start_s: k as f64, end_s: k as f64 + 1.0 })
+    /// use engine::plugin::Segment;
+    /// let segs: Vec<Segment> = (0..20)
+    ///     .map(|k| Segment { motif: k % 3, start_s: k as f64, end_s: k as f64 + 1.0 })
     ///     .collect();
     /// let charts = engine::rhythm::rhythm(&segs, 3).unwrap().charts();
     /// assert_eq!(charts.len(), 2);
@@ -338,9 +337,9 @@ impl Rhythm {
     /// it, as one SVG document: what `seen.svg` holds.
     ///
     /// ```
-    /// use engine::plugin::HeardSegment;
-    /// let segs: Vec<HeardSegment> = (0..20)
-    ///     .map(|k| HeardSegment { motif: k % 3, start_s: k as f64, end_s: k as f64 + 1.0 })
+    /// use engine::plugin::Segment;
+    /// let segs: Vec<Segment> = (0..20)
+    ///     .map(|k| Segment { motif: k % 3, start_s: k as f64, end_s: k as f64 + 1.0 })
     ///     .collect();
     /// let r = engine::rhythm::rhythm(&segs, 3).unwrap();
     /// let svg = r.drawn_under(Some(r#"<svg xmlns="http://www.w3.org/2000/svg" width="600" height="200"><text x="10" y="20">spectrogram</text></svg>"#));
@@ -391,7 +390,7 @@ fn split_svg(svg: &str) -> (String, f64, f64) {
 }
 
 /// What is wrong with a cycle that is not the n motifs in order.
-fn misfit(c: &[HeardSegment], order: &[usize]) -> String {
+fn misfit(c: &[Segment], order: &[usize]) -> String {
     let n = order.len();
     let seen: Vec<usize> = c.iter().map(|s| s.motif).collect();
     let name = |m: usize| (m + 1).to_string();
@@ -465,16 +464,81 @@ fn drift(periods: &[(usize, f64)]) -> f64 {
     }
 }
 
+/// Segment an activity estimate into motifs: the loudest motif per frame, each switch dated
+/// between frames where the two motifs' amplitudes cross (linear interpolation: sub-hop
+/// precision), runs shorter than `min_s` merged into their neighbours (clicks, noise), and
+/// silent frames (all below `floor`) attached to the running motif.
+///
+/// ```
+/// // Two motifs handing over at t = 1.05 (their amplitudes cross between frames 1.0 and 1.1).
+/// let mut trace = wlc::ActivityTrace::default();
+/// for k in 0..21 {
+///     let t = 0.1 * k as f64;
+///     trace.t.push(t);
+///     trace.x.push(if t < 1.05 { vec![0.9, 0.05] } else { vec![0.05, 0.9] });
+/// }
+/// let segs = engine::rhythm::segments(&trace, 0.1, 0.03);
+/// assert_eq!(segs.len(), 2);
+/// assert!((segs[0].end_s - 1.05).abs() < 1e-9 && segs[1].motif == 1);
+/// ```
+pub fn segments(trace: &wlc::ActivityTrace, floor: f64, min_s: f64) -> Vec<Segment> {
+    let mut segs: Vec<Segment> = Vec::new();
+    for (k, x) in trace.x.iter().enumerate() {
+        let t = trace.t[k];
+        let w = wlc::argmax(x);
+        if x[w] < floor {
+            if let Some(s) = segs.last_mut() {
+                s.end_s = t;
+            }
+            continue;
+        }
+        match segs.last_mut() {
+            Some(s) if s.motif == w => s.end_s = t,
+            Some(s) => {
+                let m = s.motif;
+                let (da, db) = (trace.x[k - 1][w] - trace.x[k - 1][m], x[w] - x[m]);
+                let tc = if da < 0.0 && db > da {
+                    trace.t[k - 1] + (t - trace.t[k - 1]) * (-da) / (db - da)
+                } else {
+                    t
+                };
+                s.end_s = tc;
+                segs.push(Segment {
+                    motif: w,
+                    start_s: tc,
+                    end_s: t,
+                });
+            }
+            None => segs.push(Segment {
+                motif: w,
+                start_s: t,
+                end_s: t,
+            }),
+        }
+    }
+    // Merge short runs into the previous segment, then fuse equal neighbours.
+    let mut out: Vec<Segment> = Vec::new();
+    for s in segs {
+        match out.last_mut() {
+            Some(prev) if s.end_s - s.start_s < min_s || prev.motif == s.motif => {
+                prev.end_s = s.end_s
+            }
+            _ => out.push(s),
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn take(pattern: &[(usize, f64)]) -> Vec<HeardSegment> {
+    fn take(pattern: &[(usize, f64)]) -> Vec<Segment> {
         let mut t = 0.0;
         pattern
             .iter()
             .map(|&(m, d)| {
-                let s = HeardSegment {
+                let s = Segment {
                     motif: m,
                     start_s: t,
                     end_s: t + d,

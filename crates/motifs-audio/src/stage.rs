@@ -3,13 +3,11 @@
 //! audio, and recordings read back into what was played.
 
 use crate::config::AudioConfig;
-use crate::listen::{Listener, Segment, median_glide_s, rhythm, segments};
+use crate::listen::{Listener, median_glide_s, segments};
 use crate::wav::{Audio, encode};
 use crate::{Gating, Synth};
 use engine::plot::{color, escape};
-use engine::plugin::{
-    Backend, HeardRecording, HeardSegment, Listening, Plugin, RunFacts, Section, Stage, StageSetup,
-};
+use engine::plugin::{Backend, Plugin, Recognised, RunFacts, Section, Segment, Stage, StageSetup};
 use engine::{OutputDir, WriteError};
 use serde::Serialize;
 use std::fmt::Write;
@@ -59,7 +57,7 @@ impl Backend for AudioConfig {
         Box::new(SynthStage::new(self, setup.learner))
     }
 
-    fn read_recording(&self, file: &Path) -> Option<Result<HeardRecording, String>> {
+    fn read_recording(&self, file: &Path) -> Option<Result<Recognised, String>> {
         Some(listen(file, self))
     }
 
@@ -85,93 +83,21 @@ fn listen_by_templates(
     file: &Path,
     wav: &crate::wav::Audio,
     cfg: &AudioConfig,
-) -> Result<HeardRecording, String> {
+) -> Result<Recognised, String> {
     let n = cfg.sounds.len();
     let at = |why: String| format!("{}: {why}", file.display());
     let segs =
         crate::templates::recognise(&wav.mono_samples(), wav.sample_rate as f64, &cfg.sounds)
             .map_err(at)?;
-    if let Some(m) = (0..n).find(|&m| !segs.iter().any(|s| s.motif == m)) {
-        return Err(at(format!(
-            "motif {} is never found in it (its template matches no stretch of the recording): a recording must show every motif",
-            m + 1
-        )));
-    }
-    let (order, durations, rhythm) = cycle_of(&segs, n, "found by their templates").map_err(at)?;
-    Ok(HeardRecording {
-        file: file.to_path_buf(),
-        order,
-        durations_s: durations,
-        rhythm,
-        trace: wlc::ActivityTrace::default(),
-        frame_rate_hz: 1.0 / crate::templates::HOP_S,
-        segments: as_heard(&segs),
-        glide_s: 0.0,
-        listening: Listening::Segmentation,
-        why: format!(
+    let picture = seen_picture(wav, &segs, n);
+    Ok(Recognised::of_segments(file, segs, n)
+        .map_err(|why| at(format!("{why} (motifs found by their templates)")))?
+        .why(format!(
             "recognised by templates (each motif's own sound; mel cepstra every {:.0} ms, a time-warping hidden Markov model decoded by Viterbi); a WLC teacher is calibrated to the order and durations found",
             1e3 * crate::templates::HOP_S
-        ),
-        sample_rate_hz: wav.sample_rate,
-        look_alike: Vec::new(),
-        picture: Some(seen_picture(wav, &segs, n)),
-    })
-}
-
-/// The cycle the segments follow (1-based, from the lowest motif) and the mean duration of
-/// each motif; `how` says how the segments were found, for the message. A recording must show
-/// a complete cycle, and every motif at least twice over: two complete cycles between the
-/// partial first and last segments.
-///
-/// Where the take has two cycles that fit, the order is the one most hand-overs follow and the
-/// durations are the medians over the cycles kept ([`engine::rhythm`]: a skipped, swapped or
-/// held note sets its cycle aside instead of biasing the mean).
-fn cycle_of(segs: &[Segment], n: usize, how: &str) -> Result<Heard, String> {
-    let Some((order0, durations)) = rhythm(segs, n) else {
-        let found: Vec<String> = segs
-            .iter()
-            .take(24)
-            .map(|s| (s.motif + 1).to_string())
-            .collect();
-        return Err(format!(
-            "no complete cycle through all {n} motifs {how} (found {} segments: {} …); the recording must hold at least one full cycle between a first and a last partial one",
-            segs.len(),
-            found.join(" ")
-        ));
-    };
-    let cycles = segs.len().saturating_sub(2) / n.max(1);
-    if cycles < 2 {
-        return Err(format!(
-            "shows {cycles} complete cycle(s) of its {n} motifs ({} segments): a recording needs at least two periods of what it shows",
-            segs.len()
-        ));
-    }
-    Ok(match engine::rhythm::rhythm(&as_heard(segs), n) {
-        Ok(r) => (r.order.clone(), r.durations_s.clone(), Some(r)),
-        Err(_) => (from_lowest(&order0), durations, None),
-    })
-}
-
-/// The order, durations and rhythm of a segmented take.
-type Heard = (Vec<usize>, Vec<f64>, Option<engine::rhythm::Rhythm>);
-
-/// A cycle of motifs (0-based) as users write it: 1-based, from the lowest motif.
-fn from_lowest(cycle: &[usize]) -> Vec<usize> {
-    let mut order: Vec<usize> = cycle.iter().map(|&j| j + 1).collect();
-    let lowest = (0..order.len()).min_by_key(|&k| order[k]).unwrap_or(0);
-    order.rotate_left(lowest);
-    order
-}
-
-/// The segments as the engine's plug-in API carries them.
-fn as_heard(segs: &[Segment]) -> Vec<HeardSegment> {
-    segs.iter()
-        .map(|s| HeardSegment {
-            motif: s.motif,
-            start_s: s.start_s,
-            end_s: s.end_s,
-        })
-        .collect()
+        ))
+        .rate_hz(wav.sample_rate as f64)
+        .picture(picture, None))
 }
 
 /// The recording's spectrogram with the segmentation found in it (`seen.svg`).
@@ -189,7 +115,7 @@ fn seen_picture(wav: &crate::wav::Audio, segs: &[Segment], n: usize) -> String {
 }
 
 /// Read `file` and hear which motif of `cfg` plays when.
-fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
+fn listen(file: &Path, cfg: &AudioConfig) -> Result<Recognised, String> {
     let wav = crate::wav::read(file).map_err(|e| e.to_string())?;
     let pitched = cfg
         .sounds
@@ -208,38 +134,20 @@ fn listen(file: &Path, cfg: &AudioConfig) -> Result<HeardRecording, String> {
     let n = cfg.sounds.len();
     unheard_sound(&wav, &trace, n).map_err(|why| format!("{}: {why}", file.display()))?;
     let segs = segments(&trace, 0.1, 0.03);
-    let (order, durations, rhythm) =
-        cycle_of(&segs, n, "heard").map_err(|why| format!("{}: {why}", file.display()))?;
+    let picture = seen_picture(&wav, &segs, n);
+    let heard = Recognised::of_segments(file, segs, n)
+        .map_err(|why| format!("{}: {why} (motifs heard)", file.display()))?
+        .rate_hz(wav.sample_rate as f64)
+        .picture(picture, None);
     let glide = median_glide_s(&trace);
-    let (listening, why) = if glide >= WLC_GLIDE_S {
-        (
-            Listening::Activity,
-            format!(
-                "motifs glide into each other over {glide:.2} s (≥ {WLC_GLIDE_S:.2} s): a WLC activity, observed directly"
-            ),
-        )
+    Ok(if glide >= WLC_GLIDE_S {
+        heard.observed(trace, 1.0 / crate::listen::HOP_S, glide).why(format!(
+            "motifs glide into each other over {glide:.2} s (≥ {WLC_GLIDE_S:.2} s): a WLC activity, observed directly"
+        ))
     } else {
-        (
-            Listening::Segmentation,
-            format!(
-                "motifs switch within {glide:.2} s (< {WLC_GLIDE_S:.2} s): abrupt switches, not a WLC trajectory the learner could follow; segmented, and a WLC teacher calibrated to the durations"
-            ),
-        )
-    };
-    Ok(HeardRecording {
-        file: file.to_path_buf(),
-        order,
-        durations_s: durations,
-        rhythm,
-        trace,
-        frame_rate_hz: 1.0 / crate::listen::HOP_S,
-        segments: as_heard(&segs),
-        glide_s: glide,
-        listening,
-        why,
-        sample_rate_hz: wav.sample_rate,
-        look_alike: Vec::new(),
-        picture: Some(seen_picture(&wav, &segs, n)),
+        heard.glide(glide).why(format!(
+            "motifs switch within {glide:.2} s (< {WLC_GLIDE_S:.2} s): abrupt switches, not a WLC trajectory the learner could follow; segmented, and a WLC teacher calibrated to the durations"
+        ))
     })
 }
 
@@ -286,6 +194,9 @@ fn unheard_sound(
     }
     Ok(())
 }
+
+/// The report's caption of `spectrogram.svg`.
+const SPECTROGRAM_CAPTION: &str = "Teacher (A) and learner (B) sound as log-frequency spectrograms (frequency against time, darker is louder), with the motifs heard in them as a stripe underneath.";
 
 /// The synthesisers of a run: the teacher's and, with a learner, the learner's.
 #[derive(Debug, Clone)]
@@ -346,12 +257,11 @@ impl Stage for SynthStage {
             _ => "nothing heard: the learner did not converge, or its motifs have no pitch to hear"
                 .to_string(),
         };
-        let report = vec![("heard in learner_converged.wav".to_string(), heard)];
-        Ok(Some(Section {
-            key: "audio",
-            value: serde_json::to_value(summary).unwrap_or_default(),
-            report,
-        }))
+        Ok(Some(
+            Section::new("audio", serde_json::to_value(summary).unwrap_or_default())
+                .row("heard in learner_converged.wav", heard)
+                .caption("spectrogram.svg", SPECTROGRAM_CAPTION),
+        ))
     }
 }
 
@@ -421,7 +331,10 @@ fn write_audio_outputs(
         let tail = &ls[start..];
         wav(dir, "learner_converged.wav", cfg, tail)?;
         if let Some(segs) = heard_segments(tail, rate, &cfg.sounds) {
-            heard = rhythm(&segs, n);
+            heard = engine::rhythm::rhythm(&segs, n).ok().map(|r| {
+                let order: Vec<usize> = r.order.iter().map(|m| m - 1).collect();
+                (order, r.durations_s)
+            });
         }
     }
     let pitched = cfg

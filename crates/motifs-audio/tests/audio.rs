@@ -1,6 +1,6 @@
 //! The audio backend: clicks, WAV round trips and malformed files, every sound kind, listening.
 
-use motifs_audio::listen::{activity, rhythm, segments};
+use motifs_audio::listen::{activity, segments};
 use motifs_audio::wav::{Audio, SampleFormat, decode, encode};
 use motifs_audio::{Gating, Sound, Synth, Waveform};
 use wlc::{Couplings, Motifs, Network, Pathway, initial_state};
@@ -197,8 +197,9 @@ fn vowels_are_heard_back_with_their_durations() {
         }
     }
     let trace = activity(synth.behaviour(), RATE, &sounds).unwrap();
-    let (order, durations) = rhythm(&segments(&trace, 0.1, 0.03), 3).unwrap();
-    assert_eq!(order.len(), 3);
+    let r = engine::rhythm::rhythm(&segments(&trace, 0.1, 0.03), 3).unwrap();
+    let (order, durations) = (r.order, r.durations_s);
+    assert_eq!(order, vec![1, 3, 2]);
     for (d, want) in durations.iter().zip([0.3, 0.5, 0.4]) {
         assert!((d - want).abs() < 0.005, "{durations:?}");
     }

@@ -23,7 +23,7 @@
 
 use crate::config::RobotConfig;
 use crate::curvature::Smoother;
-use engine::plugin::{HeardRecording, HeardSegment, Listening};
+use engine::plugin::{Recognised, Segment};
 use std::path::Path;
 
 /// The penalty (nats) of a switch in the Viterbi decoding: a new segment must be supported by
@@ -134,7 +134,7 @@ pub type LookAlike = (f64, f64, Vec<usize>);
 
 /// What the cycle of segments says: order (1-based from motif 1), mean on-time per motif, and
 /// the segments by motif.
-type SeenCycle = (Vec<usize>, Vec<f64>, Vec<HeardSegment>);
+type SeenCycle = (Vec<usize>, Vec<f64>, Vec<Segment>);
 
 /// The classes of motifs that move alike: `(speed, turn rate, motifs)`, motifs 0-based in the
 /// table's order.
@@ -158,7 +158,7 @@ pub fn look_alike_classes(cfg: &RobotConfig) -> Vec<LookAlike> {
 /// # Errors
 /// As [`read_path`]; a path in which no motif of the table is seen, or whose segments follow
 /// no cycle seen twice; each in words that name the file.
-pub fn recognise(file: &Path, cfg: &RobotConfig) -> Result<HeardRecording, String> {
+pub fn recognise(file: &Path, cfg: &RobotConfig) -> Result<Recognised, String> {
     let SampledPath { t, points: pts } = read_path(file)?;
     let name = file.display();
     let h = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
@@ -235,17 +235,8 @@ pub fn recognise(file: &Path, cfg: &RobotConfig) -> Result<HeardRecording, Strin
     let durations_s = rhythm
         .as_ref()
         .map_or(durations_s, |r| r.durations_s.clone());
-    Ok(HeardRecording {
-        file: file.to_path_buf(),
-        order,
-        durations_s,
-        rhythm,
-        trace: wlc::ActivityTrace::default(),
-        frame_rate_hz: 1.0 / h,
-        segments,
-        glide_s: 0.0,
-        listening: Listening::Segmentation,
-        why: format!(
+    let mut heard = Recognised::new(file, order, durations_s, segments)
+        .why(format!(
             "a path: segmented by speed and turn rate (spreads {:.2e} m/s, {:.2e} rad/s) into {} classes of motifs that move alike ({}); each segment of a class in the cycle is the class's next motif in table order (motifs that look alike cannot be told apart, so they may trade numbers); a WLC teacher is calibrated to the order and durations seen",
             spread.0,
             spread.1,
@@ -262,15 +253,16 @@ pub fn recognise(file: &Path, cfg: &RobotConfig) -> Result<HeardRecording, Strin
                 ))
                 .collect::<Vec<_>>()
                 .join("; ")
-        ),
-        sample_rate_hz: (1.0 / h).round() as u32,
-        look_alike: classes
+        ))
+        .rate_hz(1.0 / h)
+        .look_alike(classes
             .iter()
             .filter(|c| c.2.len() > 1)
             .map(|c| c.2.clone())
-            .collect(),
-        picture: Some(picture),
-    })
+            .collect())
+        .picture(picture, None);
+    heard.rhythm = rhythm;
+    Ok(heard)
 }
 
 /// `seen.svg`: the turn rate seen along the path, the motif table's turn rates dashed, and the
@@ -279,7 +271,7 @@ fn seen_picture(
     t: &[f64],
     turn: &[f64],
     classes: &[LookAlike],
-    segments: &[HeardSegment],
+    segments: &[Segment],
     n: usize,
 ) -> String {
     use engine::plot::{Chart, Interval, Note, Series, color, figure};
@@ -791,7 +783,7 @@ fn cycle(runs: &[(usize, f64, f64)], classes: &[LookAlike], n: usize) -> Result<
         let mut at = r.1;
         for s in slots.iter().filter(|s| s.0 == p) {
             let end = at + (r.2 - r.1) * s.1;
-            segments.push(HeardSegment {
+            segments.push(Segment {
                 motif: s.2,
                 start_s: at,
                 end_s: end,

@@ -9,7 +9,7 @@ use crate::robot::{PathSample, Robot};
 use crate::units::{Meters, Radians};
 use engine::plot::{Chart, Series, color, escape};
 use engine::plugin::{
-    Backend, Fields, HeardRecording, LiveDevice, Plugin, RunFacts, Section, Stage, StageSetup,
+    Backend, Fields, LiveDevice, Plugin, Recognised, RunFacts, Section, Stage, StageSetup,
 };
 use engine::{OutputDir, WriteError, csv};
 use rand::SeedableRng;
@@ -50,7 +50,7 @@ impl Backend for RobotConfig {
         Box::new(RobotStage::new(self, setup))
     }
 
-    fn read_recording(&self, file: &Path) -> Option<Result<HeardRecording, String>> {
+    fn read_recording(&self, file: &Path) -> Option<Result<Recognised, String>> {
         Some(crate::recognise::recognise(file, self))
     }
 
@@ -220,6 +220,12 @@ impl RobotStage {
     }
 }
 
+/// The report's caption of `paths.svg`.
+const PATHS_CAPTION: &str = "Teacher (A) and learner (B) paths in the arena at the same scale, like the paper's Fig. 5A–B; colour is the motif being driven, brightness grows with time. C: the curvature distance D(t) between them (the paper's eq. 26), with the noise floor: D between two observed copies of the teacher's own path.";
+
+/// The report's caption of `curvature.svg`.
+const CURVATURE_CAPTION: &str = "Like the inset of the paper's Fig. 5C: the learner's path curvature (blue) with the teacher's superimposed (orange) in three windows, shifted by the lag D(t) picks; they coincide more as the learner learns. Numbers: `curvature.csv`.";
+
 impl Stage for RobotStage {
     fn devices(&mut self) -> (&mut dyn DynMotifs, Option<&mut dyn DynMotifs>) {
         (
@@ -234,26 +240,20 @@ impl Stage for RobotStage {
         out: &mut OutputDir,
     ) -> Result<Option<Section>, WriteError> {
         let metric = write_robot_outputs(out, &self, facts)?;
-        let report = vec![
-            (
-                "D at each period (1/m)".to_string(),
-                metric
-                    .distance_at_period
-                    .iter()
-                    .map(|d| d.map_or("—".into(), |v| format!("{v:.3}")))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            ),
-            (
-                "D noise floor".to_string(),
-                format!("{:.3}", metric.noise_floor),
-            ),
-        ];
-        Ok(Some(Section {
-            key: "metric",
-            value: serde_json::to_value(metric).unwrap_or_default(),
-            report,
-        }))
+        let at_periods = metric
+            .distance_at_period
+            .iter()
+            .map(|d| d.map_or("—".into(), |v| format!("{v:.3}")))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let floor = format!("{:.3}", metric.noise_floor);
+        Ok(Some(
+            Section::new("metric", serde_json::to_value(metric).unwrap_or_default())
+                .row("D at each period (1/m)", at_periods)
+                .row("D noise floor", floor)
+                .caption("paths.svg", PATHS_CAPTION)
+                .caption("curvature.svg", CURVATURE_CAPTION),
+        ))
     }
 }
 
