@@ -15,7 +15,7 @@ use std::sync::Arc;
 /// #     fn configure(&self, _: &engine::config::BackendTable<'_>) -> Result<Box<dyn Backend>, engine::config::ConfigError> { unimplemented!() }
 /// # }
 /// let registry = Registry::default().with(Led);
-/// assert_eq!(registry.kinds(), ["robot", "audio", "led"]);
+/// assert_eq!(registry.kinds(), ["robot", "audio", "midi", "led"]);
 /// // fn main() -> std::process::ExitCode { mimic::cli::main_with(registry) }
 /// ```
 #[derive(Clone)]
@@ -30,10 +30,17 @@ impl std::fmt::Debug for Registry {
 }
 
 impl Default for Registry {
+    /// The backends this binary was built with (features `robot`, `audio`, `midi`, all on
+    /// by default).
     fn default() -> Self {
-        Self::empty()
-            .with(motifs_robot::RobotPlugin)
-            .with(motifs_audio::AudioPlugin)
+        let registry = Self::empty();
+        #[cfg(feature = "robot")]
+        let registry = registry.with(motifs_robot::RobotPlugin);
+        #[cfg(feature = "audio")]
+        let registry = registry.with(motifs_audio::AudioPlugin);
+        #[cfg(feature = "midi")]
+        let registry = registry.with(motifs_midi::MidiPlugin);
+        registry
     }
 }
 
