@@ -161,7 +161,9 @@ impl Stage for LedStage {
             (facts.period_s * rate).round() as usize,
         );
         let m = teacher.len().min(learner.len());
-        let agree = (0..=window.min(m.saturating_sub(window)))
+        // Without a learner (or a run shorter than two periods) there is nothing to compare.
+        let lags = if m >= 2 * window { window } else { 0 };
+        let agree = (0..lags.min(m) + usize::from(lags > 0))
             .map(|lag| {
                 (m - window..m)
                     .filter(|&k| teacher[k - lag] == learner[k])
@@ -208,5 +210,16 @@ mod tests {
             5,
         )
         .unwrap();
+    }
+
+    /// And the plug-in passes it too: its keys, motif counts, reset, files and section.
+    #[test]
+    fn led_plugin_conforms() {
+        let table = "[backend]\nkind = \"led\"\non = \"*\"\n";
+        let scratch = std::env::temp_dir().join(format!("mimic-led-suite-{}", std::process::id()));
+        let report =
+            mimic::engine::conformance::check_plugin(&LedPlugin, table, 5, &scratch).unwrap();
+        print!("{report}");
+        let _ = std::fs::remove_dir_all(&scratch);
     }
 }

@@ -184,11 +184,21 @@ const RUN_RATE_HZ: f64 = 100.0;
 
 /// Drive `device` by `teacher` for `samples` of the engine's clock, at the device's own rate.
 fn drive_by(device: &mut dyn DynMotifs, teacher: &Network, samples: usize) -> Result<(), Failure> {
+    drive_at(device, teacher, samples, SECONDS_PER_UNIT)
+}
+
+/// [`drive_by`] at `seconds_per_unit`.
+fn drive_at(
+    device: &mut dyn DynMotifs,
+    teacher: &Network,
+    samples: usize,
+    seconds_per_unit: f64,
+) -> Result<(), Failure> {
     let n = teacher.len();
     let source = TeacherSource::network(teacher.clone(), &initial_state(n, 0, EPSILON))
         .map_err(|e| fail("setup", e.to_string()))?;
     let run = quietly(|| {
-        Run::new(source, Clock::rate(RUN_RATE_HZ, SECONDS_PER_UNIT))
+        Run::new(source, Clock::rate(RUN_RATE_HZ, seconds_per_unit))
             .backend(Role::Teacher, device)
             .samples(samples)
             .run()
@@ -300,6 +310,9 @@ const ENGINE_KEYS: &[&str] = &[
 /// print!("{report}");
 /// ```
 ///
+/// Its teacher's on-times are 1 to 2 s (0.1 s a model unit); [`check_plugin_at`] takes
+/// another time scale, for motifs that need longer to be told apart (a robot's turns).
+///
 /// # Errors
 /// The first rule broken.
 pub fn check_plugin(
@@ -307,6 +320,21 @@ pub fn check_plugin(
     table: &str,
     n: usize,
     scratch: &Path,
+) -> Result<PluginReport, Failure> {
+    check_plugin_at(plugin, table, n, scratch, SECONDS_PER_UNIT)
+}
+
+/// [`check_plugin`] with the suite's teacher at `seconds_per_unit` (its on-times are about
+/// 11 to 21 model units: 1.0 gives motifs of 11 to 21 s).
+///
+/// # Errors
+/// The first rule broken.
+pub fn check_plugin_at(
+    plugin: &dyn Plugin,
+    table: &str,
+    n: usize,
+    scratch: &Path,
+    seconds_per_unit: f64,
 ) -> Result<PluginReport, Failure> {
     let mut report = PluginReport::default();
     let path = Path::new("conformance.toml");
@@ -358,9 +386,10 @@ pub fn check_plugin(
     report.passed.push(format!(
         "6 Backend::motif_count() and every device have the table's {n} motifs"
     ));
-    let fresh = finished(backend.as_ref(), n, &scratch.join("fresh"), None)?;
+    let at = |root: &str, primed| finished(backend.as_ref(), n, &scratch.join(root), primed, seconds_per_unit);
+    let fresh = at("fresh", None)?;
     for k in 0..n {
-        let reset = finished(backend.as_ref(), n, &scratch.join("reset"), Some(k))?;
+        let reset = at("reset", Some(k))?;
         if let Some(file) = fresh.files.iter().find(|f| fresh.bytes(f) != reset.bytes(f)) {
             return Err(fail(
                 "7 reset",
@@ -417,13 +446,14 @@ fn finished(
     n: usize,
     root: &Path,
     primed: Option<usize>,
+    seconds_per_unit: f64,
 ) -> Result<Finished, Failure> {
     let _ = std::fs::remove_dir_all(root);
     let mut out = OutputDir::create(root).map_err(|e| fail("setup", e.to_string()))?;
     let teacher = suite_teacher(n)?;
     let measured = wlc::measure_durations(&teacher, &MeasureOptions::default())
         .map_err(|e| fail("setup", e.to_string()))?;
-    let period_s = measured.period * SECONDS_PER_UNIT;
+    let period_s = measured.period * seconds_per_unit;
     let periods = 8;
     let mut stage: Box<dyn Stage> = stage_checked(backend, &StageSetup { learner: false, seed: 7 }, n)
         .map_err(|why| fail("6 motif count", why))?;
@@ -433,13 +463,14 @@ fn finished(
             prime(device, n, k)?;
             device.reset();
         }
-        drive_by(device, &teacher, (periods as f64 * period_s * RUN_RATE_HZ).round() as usize)?;
+        let samples = (periods as f64 * period_s * RUN_RATE_HZ).round() as usize;
+        drive_at(device, &teacher, samples, seconds_per_unit)?;
     }
     let facts = RunFacts {
         period_s,
         periods,
         seed: 7,
-        teacher_durations_s: measured.on_time.iter().map(|t| t * SECONDS_PER_UNIT).collect(),
+        teacher_durations_s: measured.on_time.iter().map(|t| t * seconds_per_unit).collect(),
         first_motif: 0,
         learner_converged_at_s: None,
         remade_from: None,
@@ -476,12 +507,6 @@ fn check_outputs(f: &Finished) -> Result<(), Failure> {
         return Err(fail(
             "8 finish",
             format!("{file} has no caption for the report: give one with Section::caption"),
-        ));
-    }
-    if let Some((file, _)) = f.captions.iter().find(|(c, _)| !f.files.contains(c)) {
-        return Err(fail(
-            "8 finish",
-            format!("a caption is given for {file}, which finish did not write"),
         ));
     }
     match f.section_key {

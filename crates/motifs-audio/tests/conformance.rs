@@ -38,3 +38,33 @@ fn synth_conforms_with_amplitude_gating_at_its_own_control_rate() {
     )
     .unwrap();
 }
+
+/// The plug-in itself: its table, motif counts, reset through its files, its outputs, and
+/// its WAV heard back as the teacher's cycle.
+#[test]
+fn audio_plugin_conforms() {
+    let table = r#"[backend]
+kind = "audio"
+sample_rate_hz = 16000
+control_rate_hz = 1000
+[[backend.motifs]]
+kind = "tone"
+hz = 261.63
+[[backend.motifs]]
+kind = "tone"
+hz = 329.63
+waveform = "triangle"
+[[backend.motifs]]
+kind = "vowel"
+f0_hz = 180.0
+vowel = "a"
+[[backend.motifs]]
+kind = "tone"
+hz = 523.25
+"#;
+    let scratch = std::env::temp_dir().join(format!("mimic-audio-suite-{}", std::process::id()));
+    let report =
+        engine::conformance::check_plugin(&motifs_audio::AudioPlugin, table, 4, &scratch).unwrap();
+    print!("{report}");
+    let _ = std::fs::remove_dir_all(&scratch);
+}

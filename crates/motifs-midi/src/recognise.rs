@@ -2,8 +2,10 @@
 //! and durations the engine reads from the segments.
 //!
 //! Between any two note events the notes sounding are a set; it is the motif whose notes it
-//! is, or failing that the motif it shares most notes with (Jaccard similarity, at least ½:
-//! a chord with a note missed or added is still its motif). A rest (nothing sounding) belongs
+//! is, or failing that the one motif it shares most notes with, when they share more than
+//! half of their notes together (Jaccard similarity > ½: a four-note chord with a note missed
+//! is still its motif; C major and A minor, which share two of four notes, are told apart, and
+//! a set as close to two motifs is neither). A rest (nothing sounding) belongs
 //! to the motif before it, so a motif lasts from its onset to the next motif's, as a WLC
 //! neuron is on from one switch to the next. Stretches shorter than `min_note_s` are flicker
 //! at a hand-over (a chord's notes struck a little apart) and merged into a neighbour; notes
@@ -42,18 +44,27 @@ pub fn recognise(file: &Path, cfg: &MidiConfig) -> Result<Recognised, String> {
 const SEEN_CAPTION: &str = "What was recognised in the MIDI file: its notes as a piano roll (pitch against time), each coloured by the motif it was matched to (grey: matched to none), and the segmentation into motifs as a stripe underneath, coloured as the legend's motifs. Where the take was read as a rhythm, two panels under it: each cycle's period (red: cycles set aside, listed in `summary.json`'s `recording.rhythm.set_aside`) and each motif's on-times over the cycles kept with its median (dashed).";
 
 /// The motif whose notes `sounding` are (see the module docs); `None` for no motif.
+///
+/// ```
+/// let cfg = motifs_midi::MidiConfig::example(&[&[60, 64, 67], &[57, 60, 64], &[55, 59, 62, 65]]);
+/// use motifs_midi::recognise::motif_of;
+/// assert_eq!(motif_of(&[60, 64, 67], &cfg), Some(0));
+/// assert_eq!(motif_of(&[59, 62, 65], &cfg), Some(2)); // G7 without its root
+/// assert_eq!(motif_of(&[60, 64], &cfg), None); // as much C major as A minor
+/// assert_eq!(motif_of(&[50, 53, 57], &cfg), None); // D minor
+/// ```
 pub fn motif_of(sounding: &[u8], cfg: &MidiConfig) -> Option<usize> {
     let score = |notes: &[u8]| {
         let shared = sounding.iter().filter(|k| notes.contains(k)).count();
         shared as f64 / (sounding.len() + notes.len() - shared) as f64
     };
-    let (best, s) = cfg
-        .motifs
-        .iter()
-        .enumerate()
-        .map(|(j, m)| (j, score(&m.notes)))
-        .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
-    (s >= 0.5).then_some(best)
+    let scores: Vec<f64> = cfg.motifs.iter().map(|m| score(&m.notes)).collect();
+    let best = scores.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let mut at_best = (0..scores.len()).filter(|&j| scores[j] == best);
+    match (at_best.next(), at_best.next()) {
+        (Some(j), None) if best > 0.5 => Some(j),
+        _ => None, // too little in common, or as much with two motifs: no motif
+    }
 }
 
 /// The segments of a file's notes.
