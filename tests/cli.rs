@@ -981,7 +981,8 @@ fn a_third_party_backend_runs_from_toml_with_every_output() {
     let o = mimic(&["check", "configs/custom-led.toml"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("\"led\" is not a backend: allowed \"robot\", \"audio\", \"none\"")
+        stderr(&o)
+            .contains("\"led\" is not a backend: allowed \"robot\", \"audio\", \"midi\", \"none\"")
     );
 }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every package packs (`cargo package`: metadata, file lists, versions on path dependencies,
-# READMEs and licences), and the six .crate files, unpacked, compile together as crates.io
+# READMEs and licences), and the seven .crate files, unpacked, compile together as crates.io
 # would serve them: a workspace of the unpacked mimic-cli whose mimic-* dependencies are
 # patched to the unpacked packages, checked offline. This is what `cargo package`'s own
 # verification proves, at a fifth of its cost (it rebuilds each package's chain again).
@@ -12,7 +12,7 @@ cargo package --workspace --allow-dirty --no-verify --quiet
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 version=$(sed -n 's/^version = "\(.*\)"/\1/p' Cargo.toml | head -1)
-packages=(mimic-wlc mimic-learning mimic-engine mimic-motifs-robot mimic-motifs-audio mimic-cli)
+packages=(mimic-wlc mimic-learning mimic-engine mimic-motifs-robot mimic-motifs-audio mimic-motifs-midi mimic-cli)
 for p in "${packages[@]}"; do
   tar -xzf "target/package/$p-$version.crate" -C "$work"
   # Nothing of the repository beyond what the package lists.

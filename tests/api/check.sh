@@ -9,10 +9,10 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 declare -A libs=(
   [mimic-wlc]=wlc [mimic-learning]=learning [mimic-engine]=engine
-  [mimic-motifs-robot]=motifs_robot [mimic-motifs-audio]=motifs_audio [mimic-cli]=mimic
+  [mimic-motifs-robot]=motifs_robot [mimic-motifs-audio]=motifs_audio [mimic-motifs-midi]=motifs_midi [mimic-cli]=mimic
 )
 failed=0
-for package in mimic-wlc mimic-learning mimic-engine mimic-motifs-robot mimic-motifs-audio mimic-cli; do
+for package in mimic-wlc mimic-learning mimic-engine mimic-motifs-robot mimic-motifs-audio mimic-motifs-midi mimic-cli; do
   lib=${libs[$package]}
   RUSTC_BOOTSTRAP=1 cargo rustdoc --quiet -p "$package" --lib -- \
     -Z unstable-options --output-format json

@@ -206,7 +206,10 @@ fn drive_at(
     });
     match run {
         Ok(r) => r.map_err(|e| fail("1 fits the run", e.to_string())),
-        Err(why) => Err(fail("2 extreme activity", format!("advance panicked: {why}"))),
+        Err(why) => Err(fail(
+            "2 extreme activity",
+            format!("advance panicked: {why}"),
+        )),
     }
 }
 
@@ -295,7 +298,14 @@ const ENGINE_FILES: &[&str] = &[
 
 /// Keys of `summary.json` the engine fills.
 const ENGINE_KEYS: &[&str] = &[
-    "config", "network", "teacher", "learner", "rewiring", "timing", "recording", "files",
+    "config",
+    "network",
+    "teacher",
+    "learner",
+    "rewiring",
+    "timing",
+    "recording",
+    "files",
     "stopped",
 ];
 
@@ -350,7 +360,10 @@ pub fn check_plugin_at(
     };
     let backend = configure(table)?
         .map_err(|e| fail("5 configures", format!("the table given is refused: {e}")))?;
-    report.passed.push(format!("5 the [backend] table of kind {:?} configures", plugin.kind()));
+    report.passed.push(format!(
+        "5 the [backend] table of kind {:?} configures",
+        plugin.kind()
+    ));
     for (header, key) in [
         ("[backend]", "backend.no_such_key"),
         ("[[backend.motifs]]", "backend.motifs[0].no_such_key"),
@@ -362,7 +375,9 @@ pub fn check_plugin_at(
             Ok(_) => {
                 return Err(fail(
                     "5 foreign keys",
-                    format!("{key} = 1 was accepted: refuse keys not of the kind (BackendTable::allow_keys)"),
+                    format!(
+                        "{key} = 1 was accepted: refuse keys not of the kind (BackendTable::allow_keys)"
+                    ),
                 ));
             }
             Err(e) if !e.to_string().contains(key) => {
@@ -371,7 +386,9 @@ pub fn check_plugin_at(
                     format!("{key} = 1 was refused without naming it: {e}"),
                 ));
             }
-            Err(_) => report.passed.push(format!("5 a foreign key is refused and named: {key}")),
+            Err(_) => report
+                .passed
+                .push(format!("5 a foreign key is refused and named: {key}")),
         }
     }
     for learner in [false, true] {
@@ -386,11 +403,23 @@ pub fn check_plugin_at(
     report.passed.push(format!(
         "6 Backend::motif_count() and every device have the table's {n} motifs"
     ));
-    let at = |root: &str, primed| finished(backend.as_ref(), n, &scratch.join(root), primed, seconds_per_unit);
+    let at = |root: &str, primed| {
+        finished(
+            backend.as_ref(),
+            n,
+            &scratch.join(root),
+            primed,
+            seconds_per_unit,
+        )
+    };
     let fresh = at("fresh", None)?;
     for k in 0..n {
         let reset = at("reset", Some(k))?;
-        if let Some(file) = fresh.files.iter().find(|f| fresh.bytes(f) != reset.bytes(f)) {
+        if let Some(file) = fresh
+            .files
+            .iter()
+            .find(|f| fresh.bytes(f) != reset.bytes(f))
+        {
             return Err(fail(
                 "7 reset",
                 format!(
@@ -410,7 +439,9 @@ pub fn check_plugin_at(
         fresh.files.join(", "),
         fresh.section_key
     ));
-    report.passed.push(recording_round_trip(plugin, backend.as_ref(), n, &fresh)?);
+    report
+        .passed
+        .push(recording_round_trip(plugin, backend.as_ref(), n, &fresh)?);
     Ok(report)
 }
 
@@ -455,8 +486,15 @@ fn finished(
         .map_err(|e| fail("setup", e.to_string()))?;
     let period_s = measured.period * seconds_per_unit;
     let periods = 8;
-    let mut stage: Box<dyn Stage> = stage_checked(backend, &StageSetup { learner: false, seed: 7 }, n)
-        .map_err(|why| fail("6 motif count", why))?;
+    let mut stage: Box<dyn Stage> = stage_checked(
+        backend,
+        &StageSetup {
+            learner: false,
+            seed: 7,
+        },
+        n,
+    )
+    .map_err(|why| fail("6 motif count", why))?;
     {
         let (device, _) = stage.devices();
         if let Some(k) = primed {
@@ -470,7 +508,11 @@ fn finished(
         period_s,
         periods,
         seed: 7,
-        teacher_durations_s: measured.on_time.iter().map(|t| t * seconds_per_unit).collect(),
+        teacher_durations_s: measured
+            .on_time
+            .iter()
+            .map(|t| t * seconds_per_unit)
+            .collect(),
         first_motif: 0,
         learner_converged_at_s: None,
         remade_from: None,
@@ -512,7 +554,9 @@ fn check_outputs(f: &Finished) -> Result<(), Failure> {
     match f.section_key {
         Some(key) if ENGINE_KEYS.contains(&key) || key.is_empty() => Err(fail(
             "8 finish",
-            format!("its summary.json section is {key:?}, a key the engine fills: name it otherwise"),
+            format!(
+                "its summary.json section is {key:?}, a key the engine fills: name it otherwise"
+            ),
         )),
         _ => Ok(()),
     }
@@ -544,7 +588,9 @@ fn recording_round_trip(
     let heard = quietly(|| backend.read_recording(&path))
         .map_err(|why| fail("9 recordings", format!("read_recording panicked: {why}")))?;
     let heard = match (heard, plugin.reads_recordings()) {
-        (None, false) => return Ok("9 reads no recordings (Plugin::reads_recordings() is false)".into()),
+        (None, false) => {
+            return Ok("9 reads no recordings (Plugin::reads_recordings() is false)".into());
+        }
         (None, true) => {
             return Err(fail(
                 "9 recordings",
@@ -566,7 +612,10 @@ fn recording_round_trip(
     if !same_cycle(&heard.order, &want) {
         return Err(fail(
             "9 recordings",
-            format!("{file} read back as the cycle {:?}; the teacher's is {want:?}", heard.order),
+            format!(
+                "{file} read back as the cycle {:?}; the teacher's is {want:?}",
+                heard.order
+            ),
         ));
     }
     let worst = heard

@@ -136,16 +136,27 @@ struct SwitchStage(Switches, Option<Switches>);
 
 impl Stage for SwitchStage {
     fn devices(&mut self) -> (&mut dyn DynMotifs, Option<&mut dyn DynMotifs>) {
-        (&mut self.0, self.1.as_mut().map(|l| l as &mut dyn DynMotifs))
+        (
+            &mut self.0,
+            self.1.as_mut().map(|l| l as &mut dyn DynMotifs),
+        )
     }
     fn finish(
         self: Box<Self>,
         _facts: &RunFacts,
         out: &mut OutputDir,
     ) -> Result<Option<Section>, WriteError> {
-        let csv: String = self.0.log.iter().map(|(t, m)| format!("{t},{m}\n")).collect();
+        let csv: String = self
+            .0
+            .log
+            .iter()
+            .map(|(t, m)| format!("{t},{m}\n"))
+            .collect();
         out.write("switches.csv", csv.as_bytes())?;
-        out.write("switches.svg", b"<svg xmlns=\"http://www.w3.org/2000/svg\"/>")?;
+        out.write(
+            "switches.svg",
+            b"<svg xmlns=\"http://www.w3.org/2000/svg\"/>",
+        )?;
         let section = Section::new("switches", serde_json::json!({"count": self.0.log.len()}));
         Ok(Some(if self.0.breaks.uncaptioned {
             section
@@ -158,7 +169,8 @@ impl Stage for SwitchStage {
 const TABLE: &str = "[backend]\nkind = \"switches\"\n";
 
 fn broken_rule(breaks: Breaks) -> String {
-    let dir = std::env::temp_dir().join(format!("engine-suite-{}-{breaks:?}", std::process::id()).replace(' ', ""));
+    let dir = std::env::temp_dir()
+        .join(format!("engine-suite-{}-{breaks:?}", std::process::id()).replace(' ', ""));
     let result = check_plugin(&SwitchPlugin(breaks), TABLE, 4, &dir);
     let _ = std::fs::remove_dir_all(&dir);
     match result {
@@ -171,22 +183,70 @@ fn broken_rule(breaks: Breaks) -> String {
 fn an_unbroken_plugin_passes_every_rule() {
     let report = broken_rule(Breaks::default());
     assert!(report.starts_with("passed"), "{report}");
-    assert!(report.contains("9 switches.csv reads back as the teacher's cycle [1, 3, 2, 4]"), "{report}");
+    assert!(
+        report.contains("9 switches.csv reads back as the teacher's cycle [1, 3, 2, 4]"),
+        "{report}"
+    );
 }
 
 #[test]
 fn each_break_is_caught_by_its_rule() {
     let cases = [
-        (Breaks { hidden_state: true, ..Breaks::default() }, "7 reset"),
-        (Breaks { count_off_by_one: true, ..Breaks::default() }, "6 motif count"),
-        (Breaks { any_key: true, ..Breaks::default() }, "5 foreign keys"),
-        (Breaks { silent_reader: true, ..Breaks::default() }, "9 recordings"),
-        (Breaks { uncaptioned: true, ..Breaks::default() }, "8 finish"),
-        (Breaks { panics_on_ties: true, ..Breaks::default() }, "2 extreme activity"),
-        (Breaks { table_order: true, ..Breaks::default() }, "9 recordings"),
+        (
+            Breaks {
+                hidden_state: true,
+                ..Breaks::default()
+            },
+            "7 reset",
+        ),
+        (
+            Breaks {
+                count_off_by_one: true,
+                ..Breaks::default()
+            },
+            "6 motif count",
+        ),
+        (
+            Breaks {
+                any_key: true,
+                ..Breaks::default()
+            },
+            "5 foreign keys",
+        ),
+        (
+            Breaks {
+                silent_reader: true,
+                ..Breaks::default()
+            },
+            "9 recordings",
+        ),
+        (
+            Breaks {
+                uncaptioned: true,
+                ..Breaks::default()
+            },
+            "8 finish",
+        ),
+        (
+            Breaks {
+                panics_on_ties: true,
+                ..Breaks::default()
+            },
+            "2 extreme activity",
+        ),
+        (
+            Breaks {
+                table_order: true,
+                ..Breaks::default()
+            },
+            "9 recordings",
+        ),
     ];
     for (breaks, rule) in cases {
         let got = broken_rule(breaks);
-        assert!(got.starts_with(rule), "{breaks:?}: expected rule {rule}, got {got}");
+        assert!(
+            got.starts_with(rule),
+            "{breaks:?}: expected rule {rule}, got {got}"
+        );
     }
 }

@@ -145,7 +145,10 @@ impl MidiConfig {
                 return src.error(
                     m.notes.span(),
                     format!("{key}.notes"),
-                    format!("the notes of motif {}: motifs must differ to be told apart", k + 1),
+                    format!(
+                        "the notes of motif {}: motifs must differ to be told apart",
+                        k + 1
+                    ),
                 );
             }
             let name = m.name.clone().unwrap_or_else(|| {
@@ -173,13 +176,42 @@ impl MidiConfig {
         };
         Ok(Self {
             motifs,
-            tempo_bpm: src.scalar("backend.tempo_bpm", &b.tempo_bpm, 120.0, |v| (20.0..=300.0).contains(&v), "20 ≤ tempo ≤ 300 beats a minute")?,
-            ticks_per_beat: src.integer("backend.ticks_per_beat", &b.ticks_per_beat, 480, 24..=960)? as u16,
+            tempo_bpm: src.scalar(
+                "backend.tempo_bpm",
+                &b.tempo_bpm,
+                120.0,
+                |v| (20.0..=300.0).contains(&v),
+                "20 ≤ tempo ≤ 300 beats a minute",
+            )?,
+            ticks_per_beat: src.integer(
+                "backend.ticks_per_beat",
+                &b.ticks_per_beat,
+                480,
+                24..=960,
+            )? as u16,
             channel: (src.integer("backend.channel", &b.channel, 1, 1..=16)? - 1) as u8,
-            control_rate_hz: src.scalar("backend.control_rate_hz", &b.control_rate_hz, 100.0, |v| (1.0..=1000.0).contains(&v), "1 ≤ rate ≤ 1000 Hz")?,
-            min_note_s: src.scalar("backend.min_note_s", &b.min_note_s, 0.03, |v| (0.0..=1.0).contains(&v), "0 ≤ s ≤ 1")?,
+            control_rate_hz: src.scalar(
+                "backend.control_rate_hz",
+                &b.control_rate_hz,
+                100.0,
+                |v| (1.0..=1000.0).contains(&v),
+                "1 ≤ rate ≤ 1000 Hz",
+            )?,
+            min_note_s: src.scalar(
+                "backend.min_note_s",
+                &b.min_note_s,
+                0.03,
+                |v| (0.0..=1.0).contains(&v),
+                "0 ≤ s ≤ 1",
+            )?,
             wav: b.wav.unwrap_or(true),
-            sample_rate_hz: src.scalar("backend.sample_rate_hz", &b.sample_rate_hz, 22050.0, |v| (8000.0..=96000.0).contains(&v), "8000 ≤ rate ≤ 96000 Hz")?,
+            sample_rate_hz: src.scalar(
+                "backend.sample_rate_hz",
+                &b.sample_rate_hz,
+                22050.0,
+                |v| (8000.0..=96000.0).contains(&v),
+                "8000 ≤ rate ≤ 96000 Hz",
+            )?,
             waveform,
         })
     }

@@ -34,7 +34,7 @@ pub mod sound;
 pub mod stage;
 
 pub use config::{MidiConfig, MidiMotif};
-pub use device::{Played, Performer};
+pub use device::{Performer, Played};
 pub use stage::{MidiPlugin, MidiStage};
 
 impl MidiConfig {
@@ -48,7 +48,10 @@ impl MidiConfig {
         let mut text = String::from("[backend]\nkind = \"midi\"\n");
         for n in notes {
             let list: Vec<String> = n.iter().map(u8::to_string).collect();
-            text.push_str(&format!("[[backend.motifs]]\nnotes = [{}]\n", list.join(", ")));
+            text.push_str(&format!(
+                "[[backend.motifs]]\nnotes = [{}]\n",
+                list.join(", ")
+            ));
         }
         let table = engine::config::BackendTable {
             source: engine::config::Source::new("example.toml".as_ref(), &text),

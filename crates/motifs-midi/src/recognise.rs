@@ -84,7 +84,11 @@ pub fn segments(notes: &[Note], cfg: &MidiConfig) -> Result<Vec<Segment>, String
     let mut runs: Vec<Segment> = Vec::new();
     for (k, &(t, starts, key)) in events.iter().enumerate() {
         let slot = &mut on[usize::from(key & 0x7f)];
-        *slot = if starts { *slot + 1 } else { slot.saturating_sub(1) };
+        *slot = if starts {
+            *slot + 1
+        } else {
+            slot.saturating_sub(1)
+        };
         let Some(&(next, _, _)) = events.get(k + 1) else {
             break;
         };
@@ -102,7 +106,11 @@ pub fn segments(notes: &[Note], cfg: &MidiConfig) -> Result<Vec<Segment>, String
                 return Err(format!(
                     "the notes {} ({}) sounding from {a:.3} s to {b:.3} s match none of the {} motifs: a motif missing from [[backend.motifs]], or another part? (each motif's notes must be listed)",
                     names.join(", "),
-                    sounding.iter().map(u8::to_string).collect::<Vec<_>>().join(", "),
+                    sounding
+                        .iter()
+                        .map(u8::to_string)
+                        .collect::<Vec<_>>()
+                        .join(", "),
                     cfg.motifs.len()
                 ));
             }
@@ -111,7 +119,11 @@ pub fn segments(notes: &[Note], cfg: &MidiConfig) -> Result<Vec<Segment>, String
         match (runs.last_mut(), motif) {
             (Some(r), Some(m)) if r.motif == m => r.end_s = b,
             (Some(r), None) => r.end_s = b,
-            (_, Some(m)) => runs.push(Segment { motif: m, start_s: a, end_s: b }),
+            (_, Some(m)) => runs.push(Segment {
+                motif: m,
+                start_s: a,
+                end_s: b,
+            }),
             (None, None) => {}
         }
     }

@@ -27,16 +27,29 @@ pub fn roll_svg(
     let bars = |played: &[Played]| -> Vec<Bar> {
         played
             .iter()
-            .flat_map(|p| cfg.motifs[p.motif].notes.iter().map(move |&k| (p.start_s, p.end_s, k, Some(p.motif))))
+            .flat_map(|p| {
+                cfg.motifs[p.motif]
+                    .notes
+                    .iter()
+                    .map(move |&k| (p.start_s, p.end_s, k, Some(p.motif)))
+            })
             .collect()
     };
     let stripe = |played: &[Played]| -> Vec<Segment> {
         played
             .iter()
-            .map(|p| Segment { motif: p.motif, start_s: p.start_s, end_s: p.end_s })
+            .map(|p| Segment {
+                motif: p.motif,
+                start_s: p.start_s,
+                end_s: p.end_s,
+            })
             .collect()
     };
-    let mut panels = vec![("A  teacher's notes".to_string(), bars(teacher), stripe(teacher))];
+    let mut panels = vec![(
+        "A  teacher's notes".to_string(),
+        bars(teacher),
+        stripe(teacher),
+    )];
     if let Some(l) = learner {
         panels.push(("B  learner's notes".to_string(), bars(l), stripe(l)));
     }
@@ -48,22 +61,33 @@ pub fn seen_svg(notes: &[Note], segments: &[Segment], cfg: &MidiConfig) -> Strin
     let bars: Vec<Bar> = notes
         .iter()
         .map(|n| {
+            // The stretch the note sounds in most: a chord's first note may be struck a
+            // little before its stretch begins.
+            let mid = 0.5 * (n.start_s + n.end_s);
             let motif = segments
                 .iter()
-                .find(|s| s.start_s <= n.start_s + 1e-9 && n.start_s < s.end_s)
+                .find(|s| s.start_s <= mid && mid < s.end_s)
                 .map(|s| s.motif)
                 .filter(|&m| cfg.motifs[m].notes.contains(&n.key));
             (n.start_s, n.end_s, n.key, motif)
         })
         .collect();
     figure(
-        &[("The MIDI file's notes, with the motifs found in them".into(), bars, segments.to_vec())],
+        &[(
+            "The MIDI file's notes, with the motifs found in them".into(),
+            bars,
+            segments.to_vec(),
+        )],
         cfg,
         None,
     )
 }
 
-fn figure(panels: &[(String, Vec<Bar>, Vec<Segment>)], cfg: &MidiConfig, mark: Option<f64>) -> String {
+fn figure(
+    panels: &[(String, Vec<Bar>, Vec<Segment>)],
+    cfg: &MidiConfig,
+    mark: Option<f64>,
+) -> String {
     let n = cfg.motifs.len();
     let legend_h = 22.0 * n.div_ceil(4) as f64;
     let height = 20.0 + panels.len() as f64 * (PANEL + 70.0) + legend_h;
@@ -79,7 +103,12 @@ fn figure(panels: &[(String, Vec<Bar>, Vec<Segment>)], cfg: &MidiConfig, mark: O
     let (lo, hi) = keys.fold((127u8, 0u8), |(a, b), k| (a.min(k), b.max(k)));
     let (lo, hi) = (f64::from(lo.min(hi)) - 1.5, f64::from(hi.max(lo)) + 1.5);
     for (k, (title, bars, stripe)) in panels.iter().enumerate() {
-        let (x, y, w, h) = (LEFT, 30.0 + k as f64 * (PANEL + 70.0), WIDTH - LEFT - RIGHT, PANEL);
+        let (x, y, w, h) = (
+            LEFT,
+            30.0 + k as f64 * (PANEL + 70.0),
+            WIDTH - LEFT - RIGHT,
+            PANEL,
+        );
         let px = |t: f64| x + w * t / end;
         let py = |key: f64| y + h * (hi - key) / (hi - lo);
         let _ = write!(
@@ -91,7 +120,8 @@ fn figure(panels: &[(String, Vec<Bar>, Vec<Segment>)], cfg: &MidiConfig, mark: O
         // Pitch axis: every C, and the lowest and highest key.
         let (first, last) = ((lo + 1.5) as u8, (hi - 1.5) as u8);
         let step = if last - first > 24 { 12 } else { 1 };
-        for key in (first..=last).filter(|k| step == 1 || k % 12 == 0 || *k == first || *k == last) {
+        for key in (first..=last).filter(|k| step == 1 || k % 12 == 0 || *k == first || *k == last)
+        {
             let yk = py(f64::from(key));
             let _ = write!(
                 svg,

@@ -34,7 +34,7 @@ pub fn write(played: &[Played], cfg: &MidiConfig) -> Result<Vec<u8>, String> {
     let mut events: Vec<(u64, TrackEventKind<'static>)> = vec![(
         0,
         TrackEventKind::Meta(MetaMessage::Tempo(u24::new(
-            (60e6 / cfg.tempo_bpm).round() as u32,
+            (60e6 / cfg.tempo_bpm).round() as u32
         ))),
     )];
     let mut program = None;
@@ -42,16 +42,41 @@ pub fn write(played: &[Played], cfg: &MidiConfig) -> Result<Vec<u8>, String> {
         let m = &cfg.motifs[p.motif];
         let (on, off) = (tick(p.start_s), tick(p.end_s).max(tick(p.start_s)));
         if program != Some(m.program) {
-            events.push((on, midi(MidiMessage::ProgramChange { program: u7::new(m.program) })));
+            events.push((
+                on,
+                midi(MidiMessage::ProgramChange {
+                    program: u7::new(m.program),
+                }),
+            ));
             program = Some(m.program);
         }
         for &key in &m.notes {
             let key = u7::new(key);
-            events.push((on, midi(MidiMessage::NoteOn { key, vel: u7::new(m.velocity) })));
-            events.push((off, midi(MidiMessage::NoteOff { key, vel: u7::new(64) })));
+            events.push((
+                on,
+                midi(MidiMessage::NoteOn {
+                    key,
+                    vel: u7::new(m.velocity),
+                }),
+            ));
+            events.push((
+                off,
+                midi(MidiMessage::NoteOff {
+                    key,
+                    vel: u7::new(64),
+                }),
+            ));
         }
     }
-    let is_off = |k: &TrackEventKind| matches!(k, TrackEventKind::Midi { message: MidiMessage::NoteOff { .. }, .. });
+    let is_off = |k: &TrackEventKind| {
+        matches!(
+            k,
+            TrackEventKind::Midi {
+                message: MidiMessage::NoteOff { .. },
+                ..
+            }
+        )
+    };
     // Stable: each stretch's program before its notes.
     events.sort_by_key(|(t, k)| (*t, !is_off(k)));
     let end = events.last().map_or(0, |e| e.0);
@@ -141,7 +166,9 @@ pub fn read(bytes: &[u8]) -> Result<Notes, String> {
                 continue;
             };
             let (channel, (key, on)) = match message {
-                MidiMessage::NoteOn { key, vel } => (channel.as_int(), (key.as_int(), vel.as_int())),
+                MidiMessage::NoteOn { key, vel } => {
+                    (channel.as_int(), (key.as_int(), vel.as_int()))
+                }
                 MidiMessage::NoteOff { key, .. } => (channel.as_int(), (key.as_int(), 0)),
                 _ => continue,
             };
@@ -179,7 +206,11 @@ impl Clock {
     fn new(timing: Timing, tempos: &[(u64, f64)]) -> Self {
         match timing {
             Timing::Timecode(fps, sub) => Self {
-                pieces: vec![(0, 0.0, 1.0 / (f64::from(fps.as_f32()) * f64::from(sub.max(1))))],
+                pieces: vec![(
+                    0,
+                    0.0,
+                    1.0 / (f64::from(fps.as_f32()) * f64::from(sub.max(1))),
+                )],
             },
             Timing::Metrical(tpb) => {
                 let per_beat = f64::from(tpb.as_int().max(1));
@@ -198,7 +229,10 @@ impl Clock {
     }
 
     fn seconds(&self, tick: u64) -> f64 {
-        let k = self.pieces.partition_point(|p| p.0 <= tick).saturating_sub(1);
+        let k = self
+            .pieces
+            .partition_point(|p| p.0 <= tick)
+            .saturating_sub(1);
         let (t0, s0, rate) = self.pieces[k];
         s0 + (tick - t0) as f64 * rate
     }

@@ -27,7 +27,9 @@ pub fn samples(played: &[Played], cfg: &MidiConfig) -> Vec<f32> {
     let dt = 1.0 / cfg.control_rate_hz;
     let ticks = (end / dt).round() as usize;
     let motif_at = |t: f64| {
-        let k = played.partition_point(|p| p.end_s <= t).min(played.len().saturating_sub(1));
+        let k = played
+            .partition_point(|p| p.end_s <= t)
+            .min(played.len().saturating_sub(1));
         played.get(k).map_or(0, |p| p.motif)
     };
     let mut mix: Vec<f32> = Vec::new();
@@ -37,7 +39,10 @@ pub fn samples(played: &[Played], cfg: &MidiConfig) -> Vec<f32> {
             .iter()
             .map(|m| match m.notes.get(v) {
                 Some(&key) => Sound::tone(hz(key), cfg.waveform, 0.5 * rate),
-                None => Sound::Tone { hz: 440.0, partials: vec![0.0] },
+                None => Sound::Tone {
+                    hz: 440.0,
+                    partials: vec![0.0],
+                },
             })
             .collect();
         let mut synth = Synth::new(sounds, Gating::Argmax { crossfade_s: 0.01 }, rate)

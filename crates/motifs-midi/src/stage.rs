@@ -86,20 +86,28 @@ impl Stage for MidiStage {
         out: &mut OutputDir,
     ) -> Result<Option<Section>, WriteError> {
         let cfg = &self.cfg;
-        let performers = std::iter::once(("teacher", &self.teacher)).chain(self.learner.iter().map(|l| ("learner", l)));
+        let performers = std::iter::once(("teacher", &self.teacher))
+            .chain(self.learner.iter().map(|l| ("learner", l)));
         for (who, p) in performers {
             let played = p.behaviour();
             let file = format!("{who}.mid");
-            let bytes = crate::smf::write(played, cfg).map_err(|e| WriteError::other(out.root().join(&file), e))?;
+            let bytes = crate::smf::write(played, cfg)
+                .map_err(|e| WriteError::other(out.root().join(&file), e))?;
             out.write(&file, &bytes)?;
             if cfg.wav {
                 let file = format!("{who}.wav");
-                let bytes = crate::sound::wav(played, cfg).map_err(|e| WriteError::other(out.root().join(&file), e))?;
+                let bytes = crate::sound::wav(played, cfg)
+                    .map_err(|e| WriteError::other(out.root().join(&file), e))?;
                 out.write(&file, &bytes)?;
             }
         }
         let learner = self.learner.as_ref().map(|l| l.behaviour().as_slice());
-        let roll = crate::roll::roll_svg(self.teacher.behaviour(), learner, cfg, facts.learner_converged_at_s);
+        let roll = crate::roll::roll_svg(
+            self.teacher.behaviour(),
+            learner,
+            cfg,
+            facts.learner_converged_at_s,
+        );
         out.write("roll.svg", roll.as_bytes())?;
         let agreement = learner.map(|l| agreement(self.teacher.behaviour(), l, facts.period_s));
         let value = engine::serde_json::json!({
@@ -121,7 +129,10 @@ impl Stage for MidiStage {
 /// The share of the last teacher period in which the learner plays the teacher's motif, at
 /// the lag (within one period) where it agrees best: the learner may run at another phase.
 pub fn agreement(teacher: &[Played], learner: &[Played], period_s: f64) -> f64 {
-    let end = teacher.last().map_or(0.0, |p| p.end_s).min(learner.last().map_or(0.0, |p| p.end_s));
+    let end = teacher
+        .last()
+        .map_or(0.0, |p| p.end_s)
+        .min(learner.last().map_or(0.0, |p| p.end_s));
     let at = |played: &[Played], t: f64| {
         let k = played.partition_point(|p| p.end_s <= t);
         played.get(k).map(|p| p.motif)

@@ -26,6 +26,12 @@ fn the_plugin_conforms() {
     let report =
         engine::conformance::check_plugin(&motifs_midi::MidiPlugin, TABLE, 4, &scratch).unwrap();
     print!("{report}");
-    assert!(report.passed.iter().any(|l| l.starts_with("9 teacher.mid reads back")), "{report}");
+    assert!(
+        report
+            .passed
+            .iter()
+            .any(|l| l.starts_with("9 teacher.mid reads back")),
+        "{report}"
+    );
     let _ = std::fs::remove_dir_all(&scratch);
 }
