@@ -407,9 +407,16 @@ pub(crate) fn finish_run(f: Finish<'_>) -> Result<RunResult> {
         .filter(|f| f.ends_with(".wav"))
         .cloned()
         .collect();
-    // A sound recording the teacher was heard in: played from where it lies.
+    // A sound recording the teacher was heard in: played from where it lies (a browser plays
+    // these; a MIDI file it does not).
+    let playable = |f: &Path| {
+        f.extension().and_then(|e| e.to_str()).is_some_and(|e| {
+            ["wav", "flac", "ogg", "mp3"].contains(&e.to_ascii_lowercase().as_str())
+        })
+    };
     if let crate::config::TeacherInput::Recording { file, key, .. } = &cfg.teacher
         && *key == "teacher.recording"
+        && playable(file)
         && let Some(link) = relative_link(out, file)
     {
         sounds.push(link);

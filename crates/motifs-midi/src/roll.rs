@@ -17,12 +17,13 @@ const RIGHT: f64 = 20.0;
 type Bar = (f64, f64, u8, Option<usize>);
 
 /// `roll.svg`: the teacher's performance (A) and the learner's (B), with the instant the
-/// learner converged marked.
+/// learner converged marked; `remade_from` names the recording a re-made teacher plays.
 pub fn roll_svg(
     teacher: &[Played],
     learner: Option<&[Played]>,
     cfg: &MidiConfig,
     converged_at_s: Option<f64>,
+    remade_from: Option<&str>,
 ) -> String {
     let bars = |played: &[Played]| -> Vec<Bar> {
         played
@@ -45,11 +46,11 @@ pub fn roll_svg(
             })
             .collect()
     };
-    let mut panels = vec![(
-        "A  teacher's notes".to_string(),
-        bars(teacher),
-        stripe(teacher),
-    )];
+    let title = match remade_from {
+        Some(file) => format!("A  teacher's notes (re-made from {file})"),
+        None => "A  teacher's notes".to_string(),
+    };
+    let mut panels = vec![(title, bars(teacher), stripe(teacher))];
     if let Some(l) = learner {
         panels.push(("B  learner's notes".to_string(), bars(l), stripe(l)));
     }

@@ -107,6 +107,7 @@ impl Stage for MidiStage {
             learner,
             cfg,
             facts.learner_converged_at_s,
+            facts.remade_from.as_deref(),
         );
         out.write("roll.svg", roll.as_bytes())?;
         let agreement = learner.map(|l| agreement(self.teacher.behaviour(), l, facts.period_s));
