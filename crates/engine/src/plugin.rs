@@ -45,14 +45,20 @@ pub trait Plugin: Send + Sync {
     fn configure(&self, table: &BackendTable<'_>) -> Result<Box<dyn Backend>, ConfigError>;
 
     /// Whether its backends can read a recording of their behaviour back
-    /// ([`Backend::read_recording`]), so that a config's teacher may be a recording. Default:
-    /// false.
+    /// ([`Backend::read_recording`]), so that a config's teacher may be a recording. Asked of
+    /// the kind, not of a configured backend, because a config with a recorded teacher is
+    /// checked against the kind before its motif count is known (it then comes from the
+    /// backend's table, not from an order); the registry lists such kinds in messages.
+    /// Default: false.
     fn reads_recordings(&self) -> bool {
         false
     }
 }
 
-/// A configured backend: validated parameters, ready to put devices on stage.
+/// A configured backend: validated parameters, ready to put devices on stage. (The trait is
+/// named for what a config's `[backend]` table becomes: the type implementing it is usually
+/// the backend's parameters, e.g. `MidiConfig`; its devices are built per run by
+/// [`Backend::stage`].)
 pub trait Backend: Debug + Send + Sync {
     /// Motifs in its table (one per neuron).
     fn motif_count(&self) -> usize;
@@ -61,7 +67,11 @@ pub trait Backend: Debug + Send + Sync {
     fn stage(&self, setup: &StageSetup) -> Box<dyn Stage>;
 
     /// Read a recording of this backend's behaviour (e.g. a WAV file) back into what was
-    /// performed. Default: `None`, the backend cannot.
+    /// performed: usually its [`Segment`]s, then [`Recognised::of_segments`]. The engine has
+    /// checked `file` first (a regular file of at most [`crate::input::RECORDING_BYTES`]).
+    /// A backend that implements it returns `true` from [`Plugin::reads_recordings`] too, or
+    /// no config can name a recording of its kind (the conformance suite checks the pair).
+    /// Default: `None`, the backend cannot.
     fn read_recording(&self, file: &Path) -> Option<Result<Recognised, String>> {
         let _ = file;
         None

@@ -47,7 +47,9 @@ pub trait Motifs {
     /// The behaviour produced so far.
     fn behaviour(&self) -> &Self::Behaviour;
 
-    /// How often the backend wants to see the activity, in Hz. Default: 100 Hz.
+    /// How often the backend wants to see the activity, in Hz: the control rate at which the
+    /// engine calls [`Motifs::advance`], not the rate of what it produces (a synthesiser's
+    /// audio rate is its own). Default: 100 Hz.
     fn sample_rate_hz(&self) -> f64 {
         100.0
     }
