@@ -133,3 +133,30 @@ fn a_recording_is_checked_before_the_backend_opens_it() {
     assert!(err.contains("was opened"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A kind that says it reads no recordings, named for its author when a config gives it one.
+#[test]
+fn a_kind_that_reads_no_recordings_says_which_method_answered() {
+    struct Mute;
+    impl Plugin for Mute {
+        fn kind(&self) -> &'static str {
+            "mute"
+        }
+        fn configure(&self, t: &BackendTable<'_>) -> Result<Box<dyn Backend>, ConfigError> {
+            MiscountPlugin(Wrong::Devices).configure(t)
+        }
+    }
+    let registry = mimic::Registry::empty()
+        .with(Mute)
+        .with(MiscountPlugin(Wrong::Devices));
+    let text = "[teacher]\nrecording = \"take.bin\"\n[backend]\nkind = \"mute\"\n";
+    let Err(err) =
+        mimic::config::Config::parse_with(std::path::Path::new("pair.toml"), text, &registry)
+    else {
+        panic!("accepted")
+    };
+    assert_eq!(
+        err.to_string(),
+        "pair.toml:2:13: backend: teacher.recording needs a [backend] whose kind can read recordings (miscount), with the motifs to look or listen for; kind \"mute\" reads none (its Plugin::reads_recordings() is false)"
+    );
+}

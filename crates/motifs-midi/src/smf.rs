@@ -40,7 +40,10 @@ pub fn write(played: &[Played], cfg: &MidiConfig) -> Result<Vec<u8>, String> {
     let mut program = None;
     for p in played {
         let m = &cfg.motifs[p.motif];
-        let (on, off) = (tick(p.start_s), tick(p.end_s).max(tick(p.start_s)));
+        let (on, off) = (tick(p.start_s), tick(p.end_s));
+        if off <= on {
+            continue; // shorter than a tick: a note on and off at once would hang
+        }
         if program != Some(m.program) {
             events.push((
                 on,
