@@ -11,7 +11,9 @@ write them:
   type0   one track (type 0), ticks of SMPTE time (25 frames of 40 ticks: milliseconds),
           note-offs as note-off events, mido's running status;
   mistakes  as type1, with one chord skipped in cycle 3 and one held twice as long in cycle 5;
-  unknown   as type1 with a sixth chord (D minor) that no motif of the config plays.
+  unknown   as type1 with a sixth chord (D minor) that no motif of the config plays;
+  legato    as type1, but each chord held 60 ms into the next (its notes the next chord
+            strikes again released just before it does).
 
 Usage: make_takes.py KIND OUT.mid — prints the truth (order, durations) as JSON.
 """
@@ -62,11 +64,16 @@ def ticks_of(seconds):
 def events(kind, tick_of, off_as_note_on):
     """(tick, order, message) of the notes: a chord's notes a little apart, a rest after."""
     ev = []
-    for g, (start, end, notes) in enumerate(schedule(kind)):
+    groups = schedule(kind)
+    for g, (start, end, notes) in enumerate(groups):
+        following = groups[g + 1][2] if g + 1 < len(groups) else []
         for i, key in enumerate(notes):
             spread = 0.004 * ((g + i) % 4)  # 0 to 12 ms: struck by hand
             on = tick_of(start + spread)
-            off = tick_of(end - 0.04)  # a 40 ms rest before the next
+            if kind == "legato":  # held over the next chord's strike, unless struck again
+                off = tick_of(end - 0.001 if key in following else end + 0.06)
+            else:
+                off = tick_of(end - 0.04)  # a 40 ms rest before the next
             ev.append((on, 1, mido.Message("note_on", note=key, velocity=90, channel=0)))
             release = (
                 mido.Message("note_on", note=key, velocity=0, channel=0)

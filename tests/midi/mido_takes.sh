@@ -2,7 +2,8 @@
 # Learning from MIDI files that mimic did not make (Python's mido, in a virtual environment;
 # tests/midi/make_takes.py): a type 1 file with a tempo map of three tempi, running status and
 # note-on velocity 0 as note-off; a type 0 file in SMPTE time; a take with a skipped and a held
-# chord; a take with a chord no motif plays. The first three must give the order and the
+# chord; one played legato (each chord held into the next); a take with a chord no motif plays.
+# The first four must give the order and the
 # durations within 2 % (the mistakes set aside and named), the last a located refusal; a type
 # 2 file, bytes that are no MIDI file and a FIFO are refused. And the other way: the
 # teacher.mid and learner.mid mimic writes are read by mido, at the durations of the run.
@@ -21,7 +22,7 @@ config() {  # config FILE.mid OUT.toml: the shipped config reading FILE.mid
 # The shipped recording is the type 1 take, byte for byte.
 "$py" tests/midi/make_takes.py type1 "$work/shipped.mid" > /dev/null
 cmp "$work/shipped.mid" configs/recordings/mido-progression.mid
-for kind in type1 type0 mistakes; do
+for kind in type1 type0 mistakes legato; do
   truth=$("$py" tests/midi/make_takes.py "$kind" "$work/$kind.mid")
   config "$work/$kind.mid" "$work/$kind.toml"
   "$mimic" run "$work/$kind.toml" --quiet --out "$work/out-$kind"
@@ -89,4 +90,4 @@ for bad in "type2.mid:allowed type 0 or 1" "garbage.mid:not a Standard MIDI File
   if msg=$(timeout 20 "$mimic" check "$work/bad.toml" 2>&1); then echo "$file was accepted"; exit 1; fi
   echo "$msg" | grep -q "$want" || { echo "unexpected for $file: $msg"; exit 1; }
 done
-echo "mido MIDI takes: 9 passed, 0 failed"
+echo "mido MIDI takes: 10 passed, 0 failed"

@@ -7,7 +7,7 @@
 //! | `ticks_per_beat` | 480 | 24 to 960 |
 //! | `channel` | 1 | 1 to 16 |
 //! | `control_rate_hz` | 100 | 1 ≤ rate ≤ 1000 Hz: how often the activity is read |
-//! | `min_note_s` | 0.03 | 0 ≤ s ≤ 1: a recording's shorter stretches are flicker, merged |
+//! | `min_note_s` | 0.03 | 0 ≤ s ≤ 1: in a recording, notes struck this close are one strike (a chord struck by hand), and shorter segments are flicker, merged |
 //! | `wav` | true | also render `teacher.wav`/`learner.wav` through the sound backend's synthesiser |
 //! | `sample_rate_hz` | 22050 | 8000 to 96000 Hz, of the WAV files |
 //! | `waveform` | `"triangle"` | `"sine"`, `"triangle"`, `"square"`, `"saw"`, of the WAV files |
@@ -31,7 +31,8 @@ pub struct MidiConfig {
     pub channel: u8,
     /// How often the activity is read, Hz.
     pub control_rate_hz: f64,
-    /// Stretches of a recording shorter than this are flicker, merged into a neighbour, s.
+    /// In a recording, notes struck this close are one strike, and shorter segments are
+    /// flicker, merged into a neighbour, s.
     pub min_note_s: f64,
     /// Render WAV files too.
     pub wav: bool,

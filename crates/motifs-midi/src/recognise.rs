@@ -1,15 +1,16 @@
-//! A MIDI file back to its motifs: which motif's notes sound when, segmented, and the cycle
-//! and durations the engine reads from the segments.
+//! A MIDI file back to its motifs: which motif's notes are struck when, segmented, and the
+//! cycle and durations the engine reads from the segments.
 //!
-//! Between any two note events the notes sounding are a set; it is the motif whose notes it
-//! is, or failing that the one motif it shares most notes with, when they share more than
-//! half of their notes together (Jaccard similarity > ½: a four-note chord with a note missed
-//! is still its motif; C major and A minor, which share two of four notes, are told apart, and
-//! a set as close to two motifs is neither). A rest (nothing sounding) belongs
-//! to the motif before it, so a motif lasts from its onset to the next motif's, as a WLC
-//! neuron is on from one switch to the next. Stretches shorter than `min_note_s` are flicker
-//! at a hand-over (a chord's notes struck a little apart) and merged into a neighbour; notes
-//! that match no motif for 0.1 s or more are refused.
+//! The notes struck within `min_note_s` of one another are one strike (a chord's notes struck
+//! by hand a little apart). A strike is the motif whose notes it strikes, or failing that the
+//! one motif it shares more than half of their notes together with (Jaccard similarity > ½: a
+//! four-note chord with a note missed is still its motif; C major and A minor, which share two
+//! of four notes, are told apart, and a set as close to two motifs is neither); a strike of
+//! only the notes that change (the others held) is the motif of what sounds after it. A motif
+//! lasts from its strike to the next strike of another motif, as a WLC neuron is on from one
+//! switch to the next: rests, notes held over into the next motif (legato) and repeated
+//! strikes of the same chord do not move a boundary. A strike of no motif is a grace note,
+//! unless what it sounds matches no motif for 0.1 s or more: then it is refused.
 
 use crate::config::{MidiConfig, note_name};
 use crate::smf::Note;
@@ -67,46 +68,61 @@ pub fn motif_of(sounding: &[u8], cfg: &MidiConfig) -> Option<usize> {
     }
 }
 
-/// The segments of a file's notes.
+/// The segments of a file's notes: one per strike of a motif's notes (see the module docs).
 ///
 /// # Errors
 /// Notes matching no motif for 0.1 s or more.
 pub fn segments(notes: &[Note], cfg: &MidiConfig) -> Result<Vec<Segment>, String> {
-    // A sweep over the note events (offs before ons at one instant): the notes sounding
-    // between two instants are the keys with a note on.
-    let mut events: Vec<(f64, bool, u8)> = notes
-        .iter()
-        .filter(|n| n.end_s > n.start_s)
-        .flat_map(|n| [(n.start_s, true, n.key), (n.end_s, false, n.key)])
-        .collect();
-    events.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    let mut on = [0u32; 128];
+    let mut notes: Vec<&Note> = notes.iter().filter(|n| n.end_s > n.start_s).collect();
+    notes.sort_by(|a, b| a.start_s.total_cmp(&b.start_s));
+    let window = cfg.min_note_s;
+    let keys = |set: &mut Vec<u8>| {
+        set.sort_unstable();
+        set.dedup();
+    };
+    let sounding_at = |t: f64| {
+        let mut set: Vec<u8> = notes
+            .iter()
+            .filter(|n| n.start_s <= t && n.end_s > t)
+            .map(|n| n.key)
+            .collect();
+        keys(&mut set);
+        set
+    };
     let mut runs: Vec<Segment> = Vec::new();
-    for (k, &(t, starts, key)) in events.iter().enumerate() {
-        let slot = &mut on[usize::from(key & 0x7f)];
-        *slot = if starts {
-            *slot + 1
-        } else {
-            slot.saturating_sub(1)
-        };
-        let Some(&(next, _, _)) = events.get(k + 1) else {
-            break;
-        };
-        if next <= t {
-            continue;
+    let mut k = 0;
+    while k < notes.len() {
+        // A strike: the onsets within `min_note_s` of its first (a chord struck by hand).
+        let t0 = notes[k].start_s;
+        let mut j = k;
+        while j < notes.len() && notes[j].start_s - t0 <= window {
+            j += 1;
         }
-        let (a, b) = (t, next);
-        let sounding: Vec<u8> = (0..128u8).filter(|&k| on[usize::from(k)] > 0).collect();
-        let motif = if sounding.is_empty() {
-            None
-        } else {
-            let m = motif_of(&sounding, cfg);
-            if m.is_none() && b - a >= UNKNOWN_S {
-                let names: Vec<String> = sounding.iter().map(|&k| note_name(k)).collect();
+        let next = notes.get(j).map_or_else(
+            || notes.iter().map(|n| n.end_s).fold(t0, f64::max),
+            |n| n.start_s,
+        );
+        let mut struck: Vec<u8> = notes[k..j].iter().map(|n| n.key).collect();
+        keys(&mut struck);
+        // What was struck, else what sounds once the strike is done (a chord changed by
+        // striking only the notes that change, the others held).
+        let after = sounding_at((notes[j - 1].start_s + window).min(next - 1e-9).max(t0));
+        match motif_of(&struck, cfg).or_else(|| motif_of(&after, cfg)) {
+            Some(m) if runs.last().is_some_and(|r| r.motif == m) => {}
+            Some(m) => runs.push(Segment {
+                motif: m,
+                start_s: t0,
+                end_s: next,
+            }),
+            None if next - t0 >= UNKNOWN_S
+                && !after.is_empty()
+                && motif_of(&after, cfg).is_none() =>
+            {
+                let names: Vec<String> = struck.iter().map(|&k| note_name(k)).collect();
                 return Err(format!(
-                    "the notes {} ({}) sounding from {a:.3} s to {b:.3} s match none of the {} motifs: a motif missing from [[backend.motifs]], or another part? (each motif's notes must be listed)",
+                    "the notes {} ({}) sounding from {t0:.3} s to {next:.3} s match none of the {} motifs: a motif missing from [[backend.motifs]], or another part? (each motif's notes must be listed)",
                     names.join(", "),
-                    sounding
+                    struck
                         .iter()
                         .map(u8::to_string)
                         .collect::<Vec<_>>()
@@ -114,18 +130,12 @@ pub fn segments(notes: &[Note], cfg: &MidiConfig) -> Result<Vec<Segment>, String
                     cfg.motifs.len()
                 ));
             }
-            m
-        };
-        match (runs.last_mut(), motif) {
-            (Some(r), Some(m)) if r.motif == m => r.end_s = b,
-            (Some(r), None) => r.end_s = b,
-            (_, Some(m)) => runs.push(Segment {
-                motif: m,
-                start_s: a,
-                end_s: b,
-            }),
-            (None, None) => {}
+            None => {} // a grace note, or a note in passing: the motif before goes on
         }
+        if let Some(r) = runs.last_mut() {
+            r.end_s = next;
+        }
+        k = j;
     }
     // Flicker merged into the stretch before it, then equal neighbours fused.
     let mut out: Vec<Segment> = Vec::with_capacity(runs.len());

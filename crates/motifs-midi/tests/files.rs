@@ -91,3 +91,37 @@ fn what_mimic_writes_it_reads_back() {
             .all(|(s, p)| (s.start_s - p.start_s).abs() < 1.1e-3)
     );
 }
+
+/// A chord changed by striking only the note that changes (the others held), a chord held
+/// over into the next (legato), a repeated strike and a grace note: boundaries at the strikes.
+#[test]
+fn strikes_set_the_boundaries() {
+    let cfg = motifs_midi::MidiConfig::example(&[&[60, 64, 67], &[57, 60, 64], &[36]]);
+    let note = |key, start_s, end_s| smf::Note {
+        key,
+        channel: 0,
+        velocity: 90,
+        start_s,
+        end_s,
+    };
+    let notes = [
+        note(60, 0.0, 2.0), // C major …
+        note(64, 0.005, 2.0),
+        note(67, 0.01, 1.0),
+        note(57, 1.0, 2.0), // … to A minor by striking A alone
+        note(36, 2.0, 2.5), // the bass, held 0.1 s into …
+        note(60, 2.4, 3.0), // … C major again
+        note(64, 2.4, 3.0),
+        note(67, 2.4, 3.0),
+        note(62, 2.6, 2.65), // a grace note of no motif
+        note(60, 2.8, 3.2),  // C major struck again: the same motif goes on
+        note(64, 2.8, 3.2),
+        note(67, 2.8, 3.2),
+    ];
+    let segs = motifs_midi::recognise::segments(&notes, &cfg).unwrap();
+    let got: Vec<(usize, f64, f64)> = segs.iter().map(|s| (s.motif, s.start_s, s.end_s)).collect();
+    assert_eq!(
+        got,
+        [(0, 0.0, 1.0), (1, 1.0, 2.0), (2, 2.0, 2.4), (0, 2.4, 3.2)]
+    );
+}
