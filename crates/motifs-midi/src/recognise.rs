@@ -17,6 +17,9 @@ use crate::smf::Note;
 use engine::plugin::{Recognised, Segment};
 use std::path::Path;
 
+/// The largest MIDI file read, bytes (64 MiB).
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
+
 /// Notes matching no motif for this long are another sound, s.
 const UNKNOWN_S: f64 = 0.1;
 
@@ -27,6 +30,9 @@ const UNKNOWN_S: f64 = 0.1;
 /// and two cycles of them; each naming the file.
 pub fn recognise(file: &Path, cfg: &MidiConfig) -> Result<Recognised, String> {
     let name = file.display();
+    // A song is kilobytes, a long performance a few megabytes; parsed, a file takes several
+    // times its size: past this it is not a performance to learn from.
+    engine::input::check_file(file, MAX_FILE_BYTES)?;
     let bytes = std::fs::read(file).map_err(|e| format!("cannot read {name}: {e}"))?;
     let read = crate::smf::read(&bytes).map_err(|e| format!("{name}: {e}"))?;
     let segments = segments(&read.notes, cfg).map_err(|e| format!("{name}: {e}"))?;
@@ -80,15 +86,9 @@ pub fn segments(notes: &[Note], cfg: &MidiConfig) -> Result<Vec<Segment>, String
         set.sort_unstable();
         set.dedup();
     };
-    let sounding_at = |t: f64| {
-        let mut set: Vec<u8> = notes
-            .iter()
-            .filter(|n| n.start_s <= t && n.end_s > t)
-            .map(|n| n.key)
-            .collect();
-        keys(&mut set);
-        set
-    };
+    // The notes still on, kept as the strikes go by: what sounds at an instant is among them,
+    // so a long file costs notes × notes held, not notes².
+    let mut held: Vec<&Note> = Vec::new();
     let mut runs: Vec<Segment> = Vec::new();
     let mut k = 0;
     while k < notes.len() {
@@ -106,7 +106,11 @@ pub fn segments(notes: &[Note], cfg: &MidiConfig) -> Result<Vec<Segment>, String
         keys(&mut struck);
         // What was struck, else what sounds once the strike is done (a chord changed by
         // striking only the notes that change, the others held).
-        let after = sounding_at((notes[j - 1].start_s + window).min(next - 1e-9).max(t0));
+        let ta = (notes[j - 1].start_s + window).min(next - 1e-9).max(t0);
+        held.extend(&notes[k..j]);
+        held.retain(|n| n.end_s > ta);
+        let mut after: Vec<u8> = held.iter().map(|n| n.key).collect();
+        keys(&mut after);
         match motif_of(&struck, cfg).or_else(|| motif_of(&after, cfg)) {
             Some(m) if runs.last().is_some_and(|r| r.motif == m) => {}
             Some(m) => runs.push(Segment {
