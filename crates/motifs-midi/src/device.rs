@@ -13,6 +13,19 @@ pub struct Played {
     pub end_s: f64,
 }
 
+/// The motif of `played` (in time order) sounding at `t` s; `None` past its end.
+///
+/// ```
+/// use motifs_midi::{Played, device::motif_at};
+/// let played = [Played { motif: 2, start_s: 0.0, end_s: 1.0 }, Played { motif: 0, start_s: 1.0, end_s: 2.0 }];
+/// assert_eq!((motif_at(&played, 0.5), motif_at(&played, 1.0), motif_at(&played, 2.5)), (Some(2), Some(0), None));
+/// ```
+pub fn motif_at(played: &[Played], t: f64) -> Option<usize> {
+    played
+        .get(played.partition_point(|p| p.end_s <= t))
+        .map(|p| p.motif)
+}
+
 /// A MIDI performer: the motif of the most active neuron sounds (paper eq. 24), switching
 /// where the two neurons' activities cross between control ticks (linear interpolation), so
 /// switch times do not depend on the control rate.

@@ -66,8 +66,8 @@ pub fn seen_svg(notes: &[Note], segments: &[Segment], cfg: &MidiConfig) -> Strin
             // little before its stretch begins.
             let mid = 0.5 * (n.start_s + n.end_s);
             let motif = segments
-                .iter()
-                .find(|s| s.start_s <= mid && mid < s.end_s)
+                .get(segments.partition_point(|s| s.end_s <= mid))
+                .filter(|s| s.start_s <= mid)
                 .map(|s| s.motif)
                 .filter(|&m| cfg.motifs[m].notes.contains(&n.key));
             (n.start_s, n.end_s, n.key, motif)

@@ -26,12 +26,9 @@ pub fn samples(played: &[Played], cfg: &MidiConfig) -> Vec<f32> {
     let voices = cfg.motifs.iter().map(|m| m.notes.len()).max().unwrap_or(1);
     let dt = 1.0 / cfg.control_rate_hz;
     let ticks = (end / dt).round() as usize;
-    let motif_at = |t: f64| {
-        let k = played
-            .partition_point(|p| p.end_s <= t)
-            .min(played.len().saturating_sub(1));
-        played.get(k).map_or(0, |p| p.motif)
-    };
+    // Past the end (the last tick's rounding), the last motif goes on.
+    let last = played.last().map_or(0, |p| p.motif);
+    let motif_at = |t: f64| crate::device::motif_at(played, t).unwrap_or(last);
     let mut mix: Vec<f32> = Vec::new();
     for v in 0..voices {
         let sounds: Vec<Sound> = cfg

@@ -134,10 +134,7 @@ pub fn agreement(teacher: &[Played], learner: &[Played], period_s: f64) -> f64 {
         .last()
         .map_or(0.0, |p| p.end_s)
         .min(learner.last().map_or(0.0, |p| p.end_s));
-    let at = |played: &[Played], t: f64| {
-        let k = played.partition_point(|p| p.end_s <= t);
-        played.get(k).map(|p| p.motif)
-    };
+    let at = crate::device::motif_at;
     let step = period_s / 400.0;
     let (from, lags) = (end - period_s, (period_s / step) as usize);
     if from < period_s || step <= 0.0 {
